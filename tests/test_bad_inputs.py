@@ -79,6 +79,10 @@ CASES = {
         case(lambda c: Model(c.aircraft, altitude=math.inf), ValueError, r"altitude", id="altitude-inf"),
         case(lambda c: Model(c.aircraft, blade_pitch_offsets=[0.0]), ValueError, r"blade_pitch_offsets",
              id="offsets-length"),
+        case(lambda c: Model(c.aircraft, inflow_correction="big"), ValueError, r"inflow_correction must be",
+             id="correction-type"),
+        case(lambda c: Model(c.aircraft, inflow="uniform", inflow_correction=np.zeros((3, 3))), ValueError,
+             r"inflow_correction needs inflow='dynamic'", id="correction-uniform"),
     ],
     "Model.rhs": [
         case(lambda c: c.model.rhs(_nan_at(c.y, 3), c.u, 0.0), ValueError, r"y must be finite.*\(p\)", id="y-nan"),
@@ -274,6 +278,18 @@ CASES = {
         case(lambda c: helidyn.trim_with_wake(c.model, c.trim.condition, inflow_relaxation=3.0), ValueError,
              r"inflow_relaxation", id="inflow_relaxation"),
     ],
+    "identify_inflow": [
+        case(lambda c: helidyn.identify_inflow(c.trim), TypeError, r"wake_trim must be a helidyn.WakeTrimResult",
+             id="not-a-wake-trim"),
+    ],
+    "Model.with_inflow_correction": [
+        case(lambda c: c.model.with_inflow_correction(np.eye(2)), ValueError, r"inflow_correction must be a finite "
+             r"3 x 3", id="shape"),
+        case(lambda c: c.model.with_inflow_correction(np.full((3, 3), np.nan)), ValueError, r"inflow_correction",
+             id="nan"),
+        case(lambda c: c.model.with_inflow_correction(np.zeros((3, 3)), wake_curvature=math.inf), ValueError,
+             r"wake_curvature must be a finite number", id="curvature-inf"),
+    ],
     "load_aircraft": [
         case(lambda c: helidyn.load_aircraft(3), TypeError, r"name_or_path must be", id="int"),
         case(lambda c: helidyn.load_aircraft(os.path.dirname(helidyn.__file__)), AircraftFileError,
@@ -354,6 +370,7 @@ EXEMPT = {
     "HQResult": "result record of handling_qualities",
     "ModalTable": "result record of modes",
     "ModeTracks": "result record of track_modes",
+    "IdentifiedInflow": "result record of identify_inflow",
     "ReducedModel": "result of reduce; construction and loading are LinearSystem's (covered)",
     "WakeSolution": "result record of solve_wake",
     "WakeTrimResult": "result record of trim_with_wake",

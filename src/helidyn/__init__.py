@@ -21,6 +21,7 @@ from .analysis.handling import HQResult, handling_qualities, plot_hq_chart
 from . import wake
 from .wake import WakeConvergenceError, WakeSolution, solve_wake
 from .wake.coupling import WakeTrimError, WakeTrimResult, trim_with_wake
+from .wake.identification import IdentifiedInflow, identify_inflow
 from .physics.inflow import ElementInflow
 from .store import ResultStore, StoreError
 from .sweep import Grid, PointResult, SweepCondition, SweepError, SweepResult, sweep
@@ -53,6 +54,8 @@ __all__ = [
     "trim_with_wake",
     "WakeTrimError",
     "WakeTrimResult",
+    "IdentifiedInflow",
+    "identify_inflow",
     "ElementInflow",
     "wake",
     "AircraftFileError",

@@ -14,7 +14,9 @@ stored (helidyn 0.1.0) load too: a reduced model was recognised by its ``C`` ent
 Inflow record
 -------------
 ``inflow`` is the model's inflow, one of `INFLOW_MODELS`: "dynamic" (Pitt–Peters),
-"uniform", or "unspecified" (built by hand); ``free_wake`` is True when the model
+"uniform", "wake_identified" (Pitt–Peters with L and K_R identified from the free wake,
+`helidyn.wake.identification`), "free_wake" / "free_wake_frozen" (the thesis's model
+without inflow states), or "unspecified" (built by hand); ``free_wake`` is True when the model
 carried the free wake's element inflow on top of it (`helidyn.trim_with_wake`).
 Earlier files wrote both as one string ("dynamic+free wake"); they are split on load.
 """
@@ -39,7 +41,7 @@ __all__ = ["INFLOW_MODELS", "SUFFIXES", "LinearSystem", "register"]
 
 
 #: Values of `LinearSystem.inflow`.
-INFLOW_MODELS = ("dynamic", "uniform", "unspecified", "free_wake", "free_wake_frozen")
+INFLOW_MODELS = ("dynamic", "uniform", "unspecified", "free_wake", "free_wake_frozen", "wake_identified")
 
 _LEGACY_FREE_WAKE = "+free wake"
 _REGISTRY: dict[str, type] = {}
@@ -162,7 +164,7 @@ class LinearSystem:
         body velocities refer, body axes [m].
     inflow : str
         The inflow model, one of `INFLOW_MODELS` ("dynamic", "uniform",
-        "unspecified"). The one-string form of earlier versions ("dynamic+free wake")
+        "wake_identified", "free_wake", "free_wake_frozen", "unspecified"). The one-string form of earlier versions ("dynamic+free wake")
         is accepted with a DeprecationWarning and split into `inflow` and `free_wake`.
     free_wake : bool
         The model carried the free wake's element inflow (`helidyn.trim_with_wake`).
@@ -217,6 +219,8 @@ class LinearSystem:
             return "free-wake inflow (no inflow states, wake re-relaxed)"
         if self.inflow == "free_wake_frozen":
             return "free-wake inflow (no inflow states, wake geometry frozen)"
+        if self.inflow == "wake_identified":
+            return "finite-state inflow identified from the free wake (Pitt-Peters form)"
         return f"{self.inflow} inflow" + (" with free wake" if self.free_wake else "")
 
     def eigenvalues(self) -> np.ndarray:

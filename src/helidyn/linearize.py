@@ -330,7 +330,7 @@ def _provenance(model: Model, trim_result: TrimResult) -> dict:
     return dict(trim=trim_result, aircraft=model.aircraft.name, speed=float(trim_result.condition.speed),
                 omega=model.omega, rotor_modes=tuple(model.rotor.modes.names),
                 rotor_per_rev=np.asarray(model.rotor.modes.per_rev), cg_shift=_cg_shift(model),
-                inflow=model.inflow, free_wake=model.element_inflow is not None)
+                inflow=model.inflow_model, free_wake=model.element_inflow is not None)
 
 
 def _relative_difference(J1: np.ndarray, J2: np.ndarray) -> float:

@@ -235,6 +235,12 @@ class Model:
         K_R of the wake-curvature terms added to Pitt–Peters (Keller 1996; the hover
         terms of Zhao, Prasad & Peters 2004, `helidyn.physics.inflow`); 0 for none.
         GenHel's UH-60A schedule is 1.5 up to 20 kt and 0 above 40 kt.
+    inflow_correction : array_like, shape (3, 3), optional
+        A constant ΔL added to Pitt–Peters' L (shaft axes, the order of
+        (λ0, λs, λc)), with `wake_curvature`: the finite-state inflow identified from
+        the free wake at a trim (`helidyn.wake.identification.identify_inflow`, whose
+        `IdentifiedInflow.model` passes both). Needs ``inflow="dynamic"``; linear
+        models of it record ``inflow="wake_identified"``.
     blade_pitch_offsets : sequence of float, shape (Nb,), optional
         Pitch added to each blade (a pitch-link length offset) [rad], making the blades
         dissimilar: trim then solves every blade's motion and `linearize` averages over
@@ -289,6 +295,7 @@ class Model:
         blade_pitch_offsets=None,
         element_inflow: ElementInflow | None = None,
         interference="wake_cylinder",
+        inflow_correction=None,
     ):
         if isinstance(aircraft, (str, os.PathLike)):
             from .aircraft.load import load_aircraft
@@ -319,6 +326,7 @@ class Model:
             raise ValueError(f"wake_curvature must be finite and needs inflow='dynamic'; got {wake_curvature!r} "
                              f"with inflow={inflow!r}")
         self.wake_curvature = float(wake_curvature)
+        self.inflow_correction = self._check_inflow_correction(inflow_correction, inflow)
         self.isolated_rotor = bool(isolated_rotor)
         atm = isa(altitude)
         self.altitude = float(altitude)
@@ -373,7 +381,8 @@ class Model:
         ac = self.aircraft
         body = kernel_data((1 if self.isolated_rotor else 0, 1 if self.inflow == "dynamic" else 0,
                             float(self.airframe_mass), self.inertia, float(self.gravity), self.hub_velocity,
-                            float(self.density), float(self.speed_of_sound), float(self.wake_curvature)))
+                            float(self.density), float(self.speed_of_sound), float(self.wake_curvature),
+                            np.zeros((3, 3)) if self.inflow_correction is None else self.inflow_correction))
         self._data = (body, *pack_rotor(self.rotor, self.element_inflow),
                       pack_tail_rotor(ac.tail_rotor, self.tail_axis, self.tail_arm),
                       pack_fuselage(ac.fuselage, self.fuselage_arm), pack_surfaces(ac.empennage, self.surface_arms),
@@ -382,6 +391,45 @@ class Model:
         self._empty = {}  # per dtype: the empty inflow, element-inflow and diagnostics inputs of one state
         self._diag_fields, self._diag_offsets = coupled.diagnostic_layout(rm.n_blades, rm.n_modes, rm.ra.size,
                                                                           len(ac.empennage))
+
+    @staticmethod
+    def _check_inflow_correction(correction, inflow: str):
+        """`inflow_correction` as a float (3, 3) array, or None."""
+        if correction is None:
+            return None
+        try:
+            D = np.array(correction, dtype=float)
+        except (TypeError, ValueError):
+            D = None
+        if D is None or D.shape != (3, 3) or not np.all(np.isfinite(D)):
+            found = f"shape {D.shape}" if D is not None and D.shape != (3, 3) else (
+                "non-finite entries" if D is not None else type(correction).__name__)
+            raise ValueError(f"inflow_correction must be a finite 3 x 3 matrix (a correction of Pitt-Peters' L); "
+                             f"got {found}")
+        if inflow != "dynamic":
+            raise ValueError(f"inflow_correction needs inflow='dynamic' (it corrects Pitt-Peters' L); got "
+                             f"inflow={inflow!r}")
+        D.setflags(write=False)
+        return D
+
+    def with_inflow_correction(self, correction, wake_curvature: float | None = None) -> "Model":
+        """The same model with another correction of Pitt–Peters' L (None: without) and,
+        if given, another wake curvature K_R (`inflow_correction`, `wake_curvature`)."""
+        new = copy.copy(self)
+        new.inflow_correction = self._check_inflow_correction(correction, self.inflow)
+        if wake_curvature is not None:
+            if not _real(wake_curvature) or self.inflow != "dynamic":
+                raise ValueError(f"wake_curvature must be a finite number and needs inflow='dynamic'; got "
+                                 f"{wake_curvature!r} with inflow={self.inflow!r}")
+            new.wake_curvature = float(wake_curvature)
+        new._pack()
+        return new
+
+    @property
+    def inflow_model(self) -> str:
+        """The inflow as linear models record it: ``"wake_identified"`` with an
+        `inflow_correction`, else `inflow` ("dynamic" or "uniform")."""
+        return "wake_identified" if self.inflow_correction is not None else self.inflow
 
     @staticmethod
     def _check_interference(interference) -> frozenset:

@@ -123,14 +123,15 @@ def _to_body(T, m, v0, v1, v2):
 
 @kernel
 def _inflow_rates(body, rot, nu, coef, mu_c, mu_s, lam_free, tpp, ydot, at):
-    """dν/dt of Pitt–Peters (with the wake curvature K_R) or of uniform inflow into
-    ydot[at:]."""
+    """dν/dt of Pitt–Peters (with the wake curvature K_R and the constant correction
+    ΔL of an inflow identified from the free wake, body[9], added to L) or of uniform
+    inflow into ydot[at:]."""
     Om = rot[2]
     if body[1] == 1:
         kc = ks = 0.0 * nu[0]
         if body[8] != 0.0:
             kc, ks = curvature_kernel(tpp[0], tpp[1], lam_free + nu[0])
-        dL = wake_curvature_L_kernel(body[8], kc, ks)  # zero without wake curvature (K_R = 0)
+        dL = wake_curvature_L_kernel(body[8], kc, ks) + body[9]  # zero for Pitt–Peters' own L
         d0, d1, d2 = pitt_peters_rate_kernel(nu[0], nu[1], nu[2], coef[0], coef[1], coef[2], mu_c, mu_s, lam_free,
                                              Om, dL)
         ydot[at], ydot[at + 1], ydot[at + 2] = d0, d1, d2

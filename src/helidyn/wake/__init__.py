@@ -9,7 +9,8 @@ Modules: `geometry` (grid, core growth, Landgrebe's hover wake), `biot_savart`
 and their tangent), `linearization` (the wake's part of the thesis's free-wake linear
 model, `helidyn.linearize(..., inflow="free_wake")`), `options`
 (`forward_flight_wake_options`), `coupling` (`trim_with_wake`: the wake inside trim and
-the hybrid linear model), `plots`.
+the hybrid linear model), `identification` (`identify_inflow`: Pitt–Peters' L and K_R
+fitted to the wake's quasi-steady response), `plots`.
 """
 
 from .biot_savart import biot_savart, biot_savart_numpy, vatistas_factor
