@@ -10,9 +10,15 @@ models of that trim:
 * "free wake": no inflow states, the wake re-converged through its tangent at every
   perturbation (`linearize(..., inflow="free_wake")`, the thesis's model);
 * "frozen geometry": the same with the free-vortex nodes held, only the circulation
-  responding (``wake_geometry="frozen"``).
+  responding (``wake_geometry="frozen"``);
 
-Printed and drawn: the named eigenvalues below 10 rad/s, the off-axis ratios (q/p after
+and two finite-state models beside them: "dynamic + K_R", Pitt–Peters with Keller's
+wake curvature K_R = 1.5 (GenHel's low-speed value), and "wake-identified", Pitt–Peters
+with L and K_R fitted to the re-relaxed wake's quasi-steady response
+(`helidyn.identify_inflow`, from the free-wake model's own sensitivities), trimmed and
+linearized on its own.
+
+Printed and drawn: the identified L and K_R with the fit's error, the named eigenvalues below 10 rad/s, the off-axis ratios (q/p after
 lateral cyclic, p/q after longitudinal cyclic) at 1 s with their sign, an eigenvalue map
 and the on- and off-axis frequency responses overlaid, and the time each model took.
 
@@ -35,13 +41,17 @@ from pathlib import Path
 
 import numpy as np
 
-from helidyn import FlightCondition, Model, linearize, load_aircraft, modes, trim, trim_with_wake
+from helidyn import FlightCondition, Model, identify_inflow, linearize, load_aircraft, modes, trim, trim_with_wake
 from helidyn.analysis.compare import off_axis_ratio
 from helidyn.report.pdf import text_page, write_pdf
 from helidyn.units import KNOT
 from helidyn.wake import forward_flight_wake_options
 
-LABELS = ("dynamic inflow", "hybrid", "free wake", "frozen geometry")
+LABELS = ("dynamic inflow", "dynamic + K_R", "hybrid", "free wake", "frozen geometry", "wake-identified")
+STYLES = ("-", (0, (1, 1)), ":", "--", "-.", (0, (5, 1, 1, 1, 1, 1)))
+MARKERS = ("o", "D", "s", "^", "v", "x")
+#: Keller's wake-curvature coefficient of the "dynamic + K_R" model (GenHel: 1.5 up to 20 kt).
+K_R = 1.5
 
 
 def wake_options(model, speed_kt: float, smoke: bool) -> dict:
@@ -72,7 +82,15 @@ def run_case(model, speed_kt: float, smoke: bool):
         t0 = time.perf_counter()
         lin[label] = linearize(wt.model, wt, inflow="free_wake", wake_geometry=geometry, progress=not smoke)
         seconds[label] = time.perf_counter() - t0
-    return wt, lin, seconds
+    t0 = time.perf_counter()
+    kr = Model(model.aircraft, wake_curvature=K_R)
+    lin["dynamic + K_R"] = linearize(kr, trim(kr, base.condition))
+    seconds["dynamic + K_R"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    ident = identify_inflow(wt, sensitivity=lin["free wake"].wake_sensitivity)
+    lin["wake-identified"] = linearize(ident.model, trim(ident.model, base.condition))
+    seconds["wake-identified"] = time.perf_counter() - t0
+    return wt, lin, seconds, ident
 
 
 def mode_table(lin: dict, max_frequency: float = 10.0):
@@ -102,19 +120,20 @@ def mode_table(lin: dict, max_frequency: float = 10.0):
     return list(rows.items())
 
 
-def summary_lines(speed_kt, wt, lin, seconds):
+def summary_lines(speed_kt, wt, lin, seconds, ident):
     where = "hover" if speed_kt == 0.0 else f"{speed_kt:g} kt"
-    lines = [f"--- UH-60A {where} ---", wt.summary(), "",
-             f"{'mode':<20}" + "".join(f"{label:>23}" for label in LABELS)]
+    lines = [f"--- UH-60A {where} ---", wt.summary(), "", "wake-identified inflow (quasi-steady response, "
+             "error relative to the wake's per column):", *ident.table().splitlines(), "",
+             f"{'mode':<16}" + "".join(f"{label:>16}" for label in LABELS)]
     for name, row in mode_table(lin):
-        lines.append(f"{name:<20}" + "".join(f"{e.real:>12.3f}{e.imag:>+10.3f}j" for e in row))
-    for label in LABELS[2:]:
+        lines.append(f"{name:<16.16}" + "".join(f"{e.real:>8.3f}{e.imag:>+7.3f}j" for e in row))
+    for label in ("hybrid", "free wake", "frozen geometry", "wake-identified"):
         ev = np.linalg.eigvals(lin[label].A)
         ev = np.sort_complex(ev[(np.abs(ev) > 1e-6) & (np.abs(ev) < 15.0) & (ev.imag >= 0.0)])
         lines.append(f"{label}, all below 15 rad/s: " + ", ".join(f"{e.real:.3f}{e.imag:+.3f}j" for e in ev))
-    lines += ["", f"{'off-axis at 1 s':<28}" + "".join(f"{label:>17}" for label in LABELS)]
-    for key, axis in (("q/p, lateral cyclic", "roll"), ("p/q, longitudinal cyclic", "pitch")):
-        lines.append(f"{key:<28}" + "".join(f"{off_axis_ratio(lin[k], axis=axis):>17.3f}" for k in LABELS))
+    lines += ["", f"{'off-axis at 1 s':<16}" + "".join(f"{label:>16}" for label in LABELS)]
+    for key, axis in (("q/p, lat. cyclic", "roll"), ("p/q, long. cyc.", "pitch")):
+        lines.append(f"{key:<16}" + "".join(f"{off_axis_ratio(lin[k], axis=axis):>16.3f}" for k in LABELS))
     info = lin["free wake"].wake_info
     lines += ["", "seconds: " + ", ".join(f"{k} {v:.1f}" for k, v in seconds.items()),
               f"free-wake sensitivities: {len(info['products'])} columns, "
@@ -127,7 +146,7 @@ def eigenvalue_figure(speed_kt, lin):
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(8.27, 6.0))
-    for label, marker in zip(LABELS, ("o", "s", "^", "v")):
+    for label, marker in zip(LABELS, MARKERS):
         ev = np.linalg.eigvals(lin[label].A)
         ev = ev[(np.abs(ev) < 12.0) & (ev.imag >= 0.0)]
         ax.plot(ev.real, ev.imag, marker, mfc="none", label=label)
@@ -150,7 +169,7 @@ def bode_figure(speed_kt, lin):
              ("theta_1c", "q", "q / lateral cyclic (off-axis)"), ("theta_1s", "p", "p / longitudinal cyclic (off-axis)"))
     fig, axes = plt.subplots(2, 2, figsize=(8.27, 7.5), sharex=True)
     for ax, (inp, out, title) in zip(axes.ravel(), pairs):
-        for label, style in zip(LABELS, ("-", ":", "--", "-.")):
+        for label, style in zip(LABELS, STYLES):
             L = lin[label]
             i, j = L.states.index(out), L.inputs.index(inp)
             H = np.array([np.linalg.solve(1j * wk * np.eye(L.A.shape[0]) - L.A, L.B[:, j])[i] for wk in w])
@@ -162,7 +181,7 @@ def bode_figure(speed_kt, lin):
         ax.set_xlabel("frequency [rad/s]")
     axes[0, 0].legend(fontsize=7)
     where = "hover" if speed_kt == 0.0 else f"{speed_kt:g} kt"
-    fig.suptitle(f"UH-60A {where}: rate responses to cyclic, four inflow models")
+    fig.suptitle(f"UH-60A {where}: rate responses to cyclic, six inflow models")
     fig.tight_layout()
     return fig
 
@@ -180,8 +199,8 @@ def main(argv=None) -> int:
     speeds = [0.0] if args.smoke else [float(s) for s in args.speeds_kt.split(",")]
     pages = []
     for speed_kt in speeds:
-        wt, lin, seconds = run_case(model, speed_kt, args.smoke)
-        lines = summary_lines(speed_kt, wt, lin, seconds)
+        wt, lin, seconds, ident = run_case(model, speed_kt, args.smoke)
+        lines = summary_lines(speed_kt, wt, lin, seconds, ident)
         print("\n".join(lines), flush=True)
         where = "hover" if speed_kt == 0.0 else f"{speed_kt:g} kt"
         wrapped = [part for block in lines for line in block.splitlines() or [""]

@@ -5,7 +5,7 @@ model like any other (trim, linearize, its inflow recorded).
 
 The source here is Pitt–Peters itself with a chosen D and K_R: its quasi-steady inflow
 response per fixed-frame column is −A_νν⁻¹ A_νc of its own averaged linear model
-(`helidyn.linearize`, 6 azimuths per blade passage: the fit's 24 azimuths over the
+(`helidyn.linearize`, 3 azimuths per blade passage: the fit's 12 azimuths over the
 revolution are the same points), given to the fit as an element-inflow sensitivity on
 the columns a wake answers. The fit starts from Pitt–Peters' own L (D = 0, K_R = 0)
 and must land on the chosen values; what is left is the central differences'
@@ -32,7 +32,7 @@ K_R_TRUE = 1.5
 def _quasi_steady_response(model, trim_result, harmonics: int = 2) -> np.ndarray:
     """The model's own quasi-steady inflow response as an element-inflow sensitivity
     (n + 7, 1 + 2 Nh, n_a) on the columns a wake answers."""
-    lin = linearize(model, trim_result, azimuths=6, compare=False)
+    lin = linearize(model, trim_result, azimuths=3, compare=False)
     L = model.layout
     n = L.n_states
     inflow = np.arange(n)[L.inflow_slice]
@@ -47,7 +47,8 @@ def _quasi_steady_response(model, trim_result, harmonics: int = 2) -> np.ndarray
 def hover_identification(uh60a_model):
     truth = uh60a_model.with_inflow_correction(D_TRUE, K_R_TRUE)
     tr = trim(truth, FlightCondition(speed=0.0))
-    return fit_inflow(uh60a_model, tr, _quasi_steady_response(truth, tr)), tr
+    return fit_inflow(uh60a_model, tr, _quasi_steady_response(truth, tr), structure="full", wake_curvature="fit",
+                      azimuths=12), tr
 
 
 def test_fit_recovers_a_known_correction_in_hover(hover_identification):
@@ -55,8 +56,9 @@ def test_fit_recovers_a_known_correction_in_hover(hover_identification):
     assert np.abs(ident.correction - D_TRUE).max() < 1e-5
     assert abs(ident.wake_curvature - K_R_TRUE) < 1e-5
     assert ident.fit_error.max() < 1e-4 and ident.trim_error < 1e-5
-    # Pitt–Peters' own L is measurably wrong for this source: the fit did something
-    assert np.median(ident.pitt_peters_error) > 0.03
+    # Pitt–Peters' own L is measurably wrong for this source (the rate columns by 80 %
+    # without the curvature): the fit did something
+    assert ident.pitt_peters_error.max() > 0.5
     assert {"p", "q", "theta_0", "theta_1c"} <= set(ident.columns)
 
 
@@ -77,6 +79,7 @@ def test_identified_model_trims_to_the_source(hover_identification):
 def test_fit_recovers_a_known_correction_at_80_kt(uh60a_model):
     truth = uh60a_model.with_inflow_correction(D_TRUE, K_R_TRUE)
     tr = trim(truth, FlightCondition(speed=80 * KNOT))
-    ident = fit_inflow(uh60a_model, tr, _quasi_steady_response(truth, tr))
+    ident = fit_inflow(uh60a_model, tr, _quasi_steady_response(truth, tr), structure="full", wake_curvature="fit",
+                       azimuths=12)
     assert np.abs(ident.correction - D_TRUE).max() < 1e-4  # measured 4.5e-6
     assert abs(ident.wake_curvature - K_R_TRUE) < 1e-4  # measured 9e-6
