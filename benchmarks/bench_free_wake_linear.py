@@ -8,7 +8,9 @@ and, without ``--quick``, 80 kt (`forward_flight_wake_options(model, core=1.0)`)
 - the Newton–Krylov polish of its wake (|F| per step);
 - the wake's sensitivities (one tangent solve per fixed-frame column: products,
   seconds) and the whole `linearize(..., inflow="free_wake")`, re-relaxed and with the
-  geometry frozen, with the complex-step check.
+  geometry frozen, with the complex-step check;
+- the finite-state inflow identified from the re-relaxed sensitivities
+  (`identify_inflow`).
 
     python benchmarks/bench_free_wake_linear.py [--quick]
 """
@@ -20,7 +22,9 @@ import math
 import os
 import time
 
-from helidyn import FlightCondition, Model, linearize, load_aircraft, trim, trim_with_wake
+import numpy as np
+
+from helidyn import FlightCondition, Model, identify_inflow, linearize, load_aircraft, trim, trim_with_wake
 from helidyn.units import KNOT
 from helidyn.wake import forward_flight_wake_options
 
@@ -36,6 +40,12 @@ def _linear_models(wt, label: str) -> None:
               f"(sensitivities {info['elapsed']:.1f} s, {len(info['products'])} columns, {products} products, "
               f"{products / max(1, len(info['products'])):.0f} per column); method difference "
               f"{lin.method_difference:.1e}", flush=True)
+        if geometry == "relaxed":
+            ident = identify_inflow(wt, sensitivity=lin.wake_sensitivity)
+            print(f"wake-identified inflow, {label}, from those sensitivities: {ident.elapsed:.1f} s "
+                  f"({ident.iterations} residual evaluations); load-response error median "
+                  f"{np.median(ident.fit_error):.1%} (Pitt-Peters {np.median(ident.pitt_peters_error):.1%})",
+                  flush=True)
 
 
 def main(argv=None) -> int:

@@ -122,8 +122,7 @@ def mode_table(lin: dict, max_frequency: float = 10.0):
 
 def summary_lines(speed_kt, wt, lin, seconds, ident):
     where = "hover" if speed_kt == 0.0 else f"{speed_kt:g} kt"
-    lines = [f"--- UH-60A {where} ---", wt.summary(), "", "wake-identified inflow (quasi-steady response, "
-             "error relative to the wake's per column):", *ident.table().splitlines(), "",
+    lines = [f"--- UH-60A {where} ---", wt.summary(), "", "wake-identified inflow (helidyn.identify_inflow):", *ident.table().splitlines(), "",
              f"{'mode':<16}" + "".join(f"{label:>16}" for label in LABELS)]
     for name, row in mode_table(lin):
         lines.append(f"{name:<16.16}" + "".join(f"{e.real:>8.3f}{e.imag:>+7.3f}j" for e in row))
@@ -173,7 +172,7 @@ def bode_figure(speed_kt, lin):
             L = lin[label]
             i, j = L.states.index(out), L.inputs.index(inp)
             H = np.array([np.linalg.solve(1j * wk * np.eye(L.A.shape[0]) - L.A, L.B[:, j])[i] for wk in w])
-            ax.semilogx(w, 20 * np.log10(np.abs(H) + 1e-300), style, label=label)
+            ax.semilogx(w, 20 * np.log10(np.abs(H) + 1e-300), linestyle=style, label=label)
         ax.set_title(title, fontsize=9)
         ax.set_ylabel("[dB, (rad/s)/rad]")
         ax.grid(True, which="both", alpha=0.3)

@@ -15,6 +15,7 @@ import math
 import numpy as np
 import pytest
 
+import helidyn
 from helidyn import floquet_check, linearize, mbc, trim_with_wake
 from helidyn.linearize import _scales
 from helidyn.wake.circulation import blade_kinematics, kinematics_of_states
@@ -228,3 +229,43 @@ def test_bad_wake_geometry_is_named(wake_trim):
         linearize(wake_trim.model, wake_trim, inflow="free_wake", wake_geometry="melted")
     with pytest.raises(ValueError, match="carries no element inflow"):
         linearize(wake_trim.model.with_element_inflow(None), wake_trim, inflow="free_wake")
+
+
+def _flap_columns(model):
+    """The cyclic multiblade coordinates of the flap modes, q<k>_1c and q<k>_1s."""
+    names = model.rotor.modes.names
+    return [f"q{k + 1}_{h}" for k, n in enumerate(names) if n.startswith("flap") for h in ("1c", "1s")]
+
+
+def test_inflow_identified_from_the_frozen_geometry_wake(linear_models, wake_trim):
+    """Pitt–Peters' L fitted to the wake's load response to the three main-rotor controls
+    (`helidyn.identify_inflow`) holds those responses better than Pitt–Peters' own L
+    (measured on this wake: θ0 34 % against 64 %, θ1c 2.6 % against 37 %), the λ0 gain above Pitt–Peters' 1/2
+    (a wake whose geometry cannot descend carries the extra thrust as inflow, λ ∝ Γ,
+    twice momentum theory's dλ/dC_T), and the identified model trims and linearizes as
+    any other."""
+    ident = helidyn.identify_inflow(wake_trim, sensitivity=linear_models["frozen"].wake_sensitivity)
+    fitted = [ident.columns.index(n) for n in ident.fitted]
+    assert ident.fitted == ("theta_0", "theta_1c", "theta_1s")
+    assert np.all(ident.fit_error[fitted] < ident.pitt_peters_error[fitted])
+    assert np.all(ident.fit_error[fitted[1:]] < 0.2 * ident.pitt_peters_error[fitted[1:]])  # the cyclic pair
+    assert ident.gain[0, 0] > 0.5 and ident.wake_curvature == 0.0
+    assert np.allclose(ident.correction[0, 1:], 0.0) and np.allclose(ident.correction[1:, 0], 0.0)  # axisymmetric
+    tr = helidyn.trim(ident.model, wake_trim.trim.condition)
+    lin = linearize(ident.model, tr, compare=False)
+    assert lin.inflow == "wake_identified" and {"lambda_0", "lambda_s", "lambda_c"} <= set(lin.states)
+
+
+@pytest.mark.slow
+def test_inflow_identified_from_the_relaxed_wake_predicts_the_flapping(uh60a_model, wake_trim):
+    """Fitted on the controls alone, the identified model predicts the re-relaxed wake's
+    load response to the cyclic flap coordinates better than Pitt–Peters (measured,
+    30° grid: flap1 2 % against 15 %, flap2 51 % against 62 %), and its λ0 gain exceeds
+    Pitt–Peters' 1/2 as the wake's dλ0/dC_T exceeds momentum theory's
+    (`test_collective_response_orders_as_the_limits`)."""
+    lin = linearize(wake_trim.model, wake_trim, inflow="free_wake", progress=False)
+    ident = helidyn.identify_inflow(wake_trim, sensitivity=lin.wake_sensitivity)
+    for name in _flap_columns(uh60a_model):
+        k = ident.columns.index(name)
+        assert ident.fit_error[k] < ident.pitt_peters_error[k], name
+    assert ident.gain[0, 0] > 0.5
