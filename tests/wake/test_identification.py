@@ -8,8 +8,8 @@ response per fixed-frame column is −A_νν⁻¹ A_νc of its own averaged line
 (`helidyn.linearize`, 3 azimuths per blade passage: the fit's 12 azimuths over the
 revolution are the same points), given to the fit as an element-inflow sensitivity on
 the columns a wake answers. The fit starts from Pitt–Peters' own L (D = 0, K_R = 0)
-and must land on the chosen values; what is left is the central differences'
-truncation (measured 4e-7 in D and 5e-7 in K_R in hover).
+and must land on the chosen values; what is left is the truncation of the source
+response's central differences (measured below 1e-8 in D and K_R).
 """
 
 from __future__ import annotations
@@ -24,8 +24,10 @@ from helidyn.wake.identification import fit_inflow
 from helidyn.wake.linearization import _wake_columns
 
 #: A correction with every kind of entry (diagonal, λ0–cyclic and cyclic–cyclic
-#: couplings, both signs) and Keller's K_R.
+#: couplings, both signs) and Keller's K_R; in hover one of the axisymmetric form
+#: (`structure="auto"` there).
 D_TRUE = np.array([[0.05, 0.0, 0.02], [0.0, -0.3, 0.1], [-0.02, 0.05, 0.2]])
+D_HOVER = np.array([[0.05, 0.0, 0.0], [0.0, -0.3, 0.1], [0.0, -0.1, -0.3]])
 K_R_TRUE = 1.5
 
 
@@ -45,15 +47,14 @@ def _quasi_steady_response(model, trim_result, harmonics: int = 2) -> np.ndarray
 
 @pytest.fixture(scope="module")
 def hover_identification(uh60a_model):
-    truth = uh60a_model.with_inflow_correction(D_TRUE, K_R_TRUE)
+    truth = uh60a_model.with_inflow_correction(D_HOVER, K_R_TRUE)
     tr = trim(truth, FlightCondition(speed=0.0))
-    return fit_inflow(uh60a_model, tr, _quasi_steady_response(truth, tr), structure="full", wake_curvature="fit",
-                      azimuths=12), tr
+    return fit_inflow(uh60a_model, tr, _quasi_steady_response(truth, tr), wake_curvature="fit", azimuths=12), tr
 
 
 def test_fit_recovers_a_known_correction_in_hover(hover_identification):
     ident, _ = hover_identification
-    assert np.abs(ident.correction - D_TRUE).max() < 1e-5
+    assert np.abs(ident.correction - D_HOVER).max() < 1e-5
     assert abs(ident.wake_curvature - K_R_TRUE) < 1e-5
     assert ident.fit_error.max() < 1e-4 and ident.trim_error < 1e-5
     # Pitt–Peters' own L is measurably wrong for this source (the rate columns by 80 %
