@@ -84,7 +84,7 @@ _RATE_COLUMNS = ("p", "q")
 #: Complex step of the column derivatives (per unit column).
 _COMPLEX_STEP = 1e-30
 
-#: Step of the Gauss–Newton Jacobian in the parameters (D entries, K_R).
+#: Step of the least-squares Jacobian in the parameters (D coordinates, K_R).
 _PARAMETER_STEP = 1e-4
 
 #: Weight of the regularisation that keeps parameters the data do not see at
@@ -299,8 +299,7 @@ def fit_inflow(model, trim_result, sensitivity, *, structure: str = "auto", wake
         raise ValueError("sensitivity must be finite and not all zero")
     problem = _Problem(model, trim_result, sensitivity, int(azimuths), structure, wake_curvature)
     p, count = problem.fit(int(iterations))
-    p0 = np.zeros_like(p)
-    (dnu, dF, step), (dnu0, dF0, step0) = problem.responses(p), problem.responses(p0)
+    (dnu, dF, step), (dnu0, dF0, step0) = problem.responses(p), problem.responses_of(np.zeros((3, 3)), 0.0)
     D, K_R = problem.parameters(p)
     L_pp = problem.pitt_peters_L()
     size = problem.load_scale
@@ -450,10 +449,14 @@ class _Problem:
         return pitt_peters_L(float(np.mean(d.mu_c)), lam, float(np.mean(d.mu_s)))
 
     def responses(self, p):
-        """The finite-state model with parameters p: its quasi-steady inflow response
-        δν (n_c, 3), its load response δF (n_c, 3) and the inflow step −J⁻¹ν̇ (3,) from
-        ν_eq to its own equilibrium at the trim."""
-        model = self.pure.with_inflow_correction(*self.parameters(p))
+        """`responses_of` the parameters p."""
+        return self.responses_of(*self.parameters(p))
+
+    def responses_of(self, D, K_R):
+        """The finite-state model with correction D and curvature K_R: its quasi-steady
+        inflow response δν (n_c, 3), its load response δF (n_c, 3) and the inflow step
+        −J⁻¹ν̇ (3,) from ν_eq to its own equilibrium at the trim."""
+        model = self.pure.with_inflow_correction(D, K_R)
         h = _COMPLEX_STEP
         y_eq = self._states(self.nu_eq.astype(complex))
         Y = np.concatenate([y_eq[None] + 1j * h * self.dy, np.repeat(y_eq[None], 4, axis=0)])
