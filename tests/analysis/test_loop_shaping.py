@@ -182,3 +182,53 @@ def test_design_metrics_and_margins_of_the_loop_shaping_design(design_80, uh60a_
     b = generalized_margin(design_80)
     assert 0.0 < b < 1.0
     assert design_nu_gap(design_80, design_80.plant, design_80.plant) == pytest.approx(0.0, abs=1e-9)
+
+
+# ---------------------------------------------------------------- two degrees of freedom
+def test_reference_model_is_a_unit_dc_second_order_per_axis():
+    import control
+
+    from helidyn.analysis.loop_shaping import reference_model
+
+    A, B, C, D = reference_model((2.5, 2.0), damping=0.8)
+    T = control.ss(A, B, C, D)
+    assert np.allclose(np.real(np.asarray(T(0.0))), np.eye(2), atol=1e-12)
+    poles = np.sort_complex(np.asarray(T.poles()))
+    # ω_n²/(s² + 2ζω_n s + ω_n²): |p| = ω_n, −Re p / |p| = ζ
+    assert np.allclose(np.sort(np.abs(poles)), [2.0, 2.0, 2.5, 2.5])
+    assert np.allclose(-poles.real / np.abs(poles), 0.8)
+
+
+@pytest.fixture(scope="module")
+def design_80_two_dof(uh60a_lin):
+    from helidyn import reduce
+    from helidyn.analysis.loop_shaping import design_loop_shaping
+
+    return design_loop_shaping(reduce(uh60a_lin[80]), degrees_of_freedom=2)
+
+
+def test_two_dof_loop_shaping_at_80_kt_is_decoupled_and_exact_on_the_full_model(design_80_two_dof, uh60a_lin):
+    """The 2-DOF design's goal (issue: off-axis below 10 % of on-axis at 1 s) on the full
+    61-state model it was not designed on, zero steady-state error, and the γ SLICOT
+    claims equal to the γ its controller achieves on the generalized plant."""
+    from helidyn.analysis.design_metrics import design_metrics
+
+    d = design_80_two_dof
+    w = d.weights
+    assert w["degrees_of_freedom"] == 2 and w["gamma_claimed"] == pytest.approx(w["gamma_two_dof"], rel=1e-3)
+    assert 0.2 < w["epsilon"] <= w["epsilon_max"]
+    m = design_metrics(d, uh60a_lin[80])
+    assert m.slowest_root < -0.01
+    assert m.steady_state_error < 1e-4
+    assert m.off_axis_1s < 0.10
+
+
+def test_two_dof_loop_shaping_rejects_bad_arguments(uh60a_lin):
+    from helidyn import reduce
+    from helidyn.analysis.loop_shaping import design_loop_shaping
+
+    red = reduce(uh60a_lin[80])
+    with pytest.raises(AnalysisError, match="degrees_of_freedom"):
+        design_loop_shaping(red, degrees_of_freedom=3)
+    with pytest.raises(AnalysisError, match="rho"):
+        design_loop_shaping(red, degrees_of_freedom=2, rho=0.0)

@@ -52,6 +52,17 @@ damper on the pedal, heave damping and speed feedback on the collective):
    K∞'s dynamics, and since W1 integrates every channel, v = 0 in steady state, so
    K∞(0) W2 (y − r) = 0: the DC gain from command to attitude is exactly I on any plant
    the loop keeps stable.
+5. *Two degrees of freedom* (``degrees_of_freedom=2``; Hoyle, Hyde & Limebeer, Proc.
+   30th IEEE CDC, 1991; S&P §9.4.4, eq. 9.88). With one degree of freedom the command
+   response is the feedback loop's own, and near crossover the axes stay coupled through
+   whatever W_a leaves. The 2-DOF controller u_s = K₁ β + K₂ y_s, β = ρ r, is synthesised
+   (SLICOT SB10AD, γ checked on the closed loop) on the generalized plant that asks, with
+   weight ρ (`RHO`), for y_s to follow a decoupled reference model T_ref (`reference_model`:
+   per axis ω_n²/(s² + 2ζω_n s + ω_n²), ω_n the axis's crossover, ζ = `REFERENCE_DAMPING`)
+   while keeping robust stabilisation against the coprime-factor perturbation of step 3
+   (H_s = −Z Cᵀ). A constant prefilter W_i = [−ρ K₂(0)⁻¹ K₁(0)]⁻¹ on the command makes
+   the DC gain from command to attitude exactly I (W1 integrates, so u_s = 0 in steady
+   state). ε is then b_{Gs,K₂}, the margin of the feedback part alone.
 """
 
 from __future__ import annotations
@@ -65,10 +76,18 @@ from ..linearize import LinearModel
 from .design import Design, _ss_data, close_loop, frequency_response, loop_margins, plant_matrices
 from .reduction import PILOT_INPUTS
 
-__all__ = ["CROSSOVER", "design_loop_shaping", "ncf_controller", "ncf_margin", "observer_form", "align"]
+__all__ = ["CROSSOVER", "RHO", "REFERENCE_DAMPING", "design_loop_shaping", "reference_model", "ncf_controller", "ncf_margin", "observer_form", "align"]
 
 #: Desired crossover per attitude axis [rad/s] (see the module docstring for the reason).
 CROSSOVER = {"phi": 2.5, "theta": 2.0}
+
+#: The 2-DOF design's model-following weight ρ (Skogestad & Postlethwaite §9.4.4 suggest
+#: 1 to 3).
+RHO = 1.5
+
+#: Damping ratio of the 2-DOF reference model (second order per axis, ω_n at the axis's
+#: crossover: about 0.68 of a step reached at 1 s in pitch, 0.80 in roll).
+REFERENCE_DAMPING = 0.8
 
 
 def _riccati(A, B, C):
@@ -256,7 +275,8 @@ def _weights(crossover, integral_ratio, rolloff_ratio):
 def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PILOT_INPUTS, crossover=None,
                         integral_ratio: float = 5.0, rolloff_ratio: float = 4.0, gamma_factor: float = 1.1,
                         order: int | None = None, yaw_bandwidth: float = 2.0, heave_bandwidth: float = 1.0,
-                        speed_zero: float = -0.03) -> Design:
+                        speed_zero: float = -0.03, degrees_of_freedom: int = 1, rho: float = RHO,
+                        reference_damping: float = REFERENCE_DAMPING) -> Design:
     """Glover–McFarlane H∞ loop-shaping attitude command / attitude hold.
 
     Parameters
@@ -283,6 +303,17 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
     speed_zero : float
         Where the slowest transmission zero of the attitude plant is pushed by the
         collective's speed feedback [1/s] (negative).
+    degrees_of_freedom : {1, 2}
+        1: the command enters as K∞(0) r (one degree of freedom, step 4 of the module
+        notes). 2: the two-degree-of-freedom design of Hoyle, Hyde & Limebeer (1991),
+        the command through its own part of the controller, which makes the loop follow
+        a decoupled reference model (module notes).
+    rho : float
+        The 2-DOF design's weight on model following against robust stabilisation (S&P
+        §9.4.4: 1 to 3).
+    reference_damping : float
+        Damping ratio ζ of the 2-DOF reference model, ω_n²/(s² + 2ζω_n s + ω_n²) per
+        axis with ω_n the axis's crossover.
 
     Returns
     -------
@@ -310,6 +341,10 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
             raise AnalysisError(f"inputs must include {s!r}; got {tuple(inputs)!r}")
     if not gamma_factor > 1.0:
         raise AnalysisError(f"gamma_factor must exceed 1; got {gamma_factor!r}")
+    if degrees_of_freedom not in (1, 2) or isinstance(degrees_of_freedom, bool):
+        raise AnalysisError(f"degrees_of_freedom must be 1 or 2; got {degrees_of_freedom!r}")
+    if not (rho > 0 and reference_damping > 0):
+        raise AnalysisError(f"rho and reference_damping must be positive; got {rho!r}, {reference_damping!r}")
     if not (integral_ratio > 0 and rolloff_ratio > 0):
         raise AnalysisError(f"integral_ratio and rolloff_ratio must be positive; got {integral_ratio!r}, "
                             f"{rolloff_ratio!r}")
@@ -339,6 +374,12 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
     Cs = np.hstack([Cy, np.zeros((2, n1))])
     gmin, X, Z = ncf_margin(As, Bs, Cs)
     gamma = gamma_factor * gmin
+    if degrees_of_freedom == 2:
+        return _design_two_dof(lin, As, Bs, Cs, Z, gmin, wcs, rho, reference_damping, order,
+                               dict(A1=A1, B1=B1, C1=C1, W1out=W1out, K_in=K_in, S=S, meas=meas, tracked=tracked,
+                                    inputs=inputs, cyc=cyc, A=A, B=B, crossover=crossover, Wa=Wa, k=k, ku=ku,
+                                    integral_ratio=integral_ratio, rolloff_ratio=rolloff_ratio, Aa=Aa, Ba=Ba,
+                                    Cy=Cy))
     AK, BK, CK, DK = ncf_controller(As, Bs, Cs, gamma, X, Z)
     full_order = AK.shape[0]
     if order is not None:
@@ -377,6 +418,133 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
                   margins=loop_margins(loop, inputs), gamma=1.0 / b, gamma_output_feedback=math.nan,
                   K=np.zeros((m, 0)), feedback_states=tuple(meas), tracked=tracked, inputs=inputs,
                   weights=weights, plant=lin)
+
+
+def reference_model(crossovers, damping: float = REFERENCE_DAMPING):
+    """The decoupled attitude reference of the 2-DOF design, (A, B, C, D): per axis
+    ω_n²/(s² + 2ζω_n s + ω_n²), ω_n the axis's crossover [rad/s], ζ = `damping`."""
+    blocks = [(np.array([[0.0, 1.0], [-w * w, -2.0 * damping * w]]), np.array([[0.0], [w * w]])) for w in crossovers]
+    n = 2 * len(blocks)
+    A, B, C = np.zeros((n, n)), np.zeros((n, len(blocks))), np.zeros((len(blocks), n))
+    for i, (a, b) in enumerate(blocks):
+        A[2 * i: 2 * i + 2, 2 * i: 2 * i + 2] = a
+        B[2 * i: 2 * i + 2, i] = b[:, 0]
+        C[i, 2 * i] = 1.0
+    return A, B, C, np.zeros((len(blocks), len(blocks)))
+
+
+def two_dof_plant(As, Bs, Cs, Z, rho: float, reference):
+    """The generalized plant of the two-degree-of-freedom H∞ loop-shaping problem
+    (Hoyle, Hyde & Limebeer, Proc. 30th IEEE CDC, 1991; Skogestad & Postlethwaite,
+    eq. 9.88 with D_s = 0, R_s = I): inputs [r, φ, u_s], outputs [u_s, y_s, e; β, y_s],
+    with y_s = G_s u_s + M_s⁻¹ φ (the coprime-factor perturbation, H_s = −Z C_sᵀ),
+    e = ρ (y_s − ρ T_ref r) and β = ρ r; the controller is u_s = K [β; y_s].
+
+    Returns
+    -------
+    A, B, C, D : ndarray
+        The plant; its last n_y + n_r outputs are measured, its last n_u inputs are
+        controls.
+    """
+    Ar, Br, Cr, Dr = reference
+    ns, nr = As.shape[0], Ar.shape[0]
+    ny, nu, nref = Cs.shape[0], Bs.shape[1], Br.shape[1]
+    Hs = -Z @ Cs.T
+    A = np.block([[As, np.zeros((ns, nr))], [np.zeros((nr, ns)), Ar]])
+    Bw = np.block([[np.zeros((ns, nref)), -Hs], [Br, np.zeros((nr, ny))]])
+    Bu = np.vstack([Bs, np.zeros((nr, nu))])
+    Cz = np.block([[np.zeros((nu, ns + nr))], [Cs, np.zeros((ny, nr))], [rho * Cs, -rho**2 * Cr]])
+    Dzw = np.block([[np.zeros((nu, nref + ny))], [np.zeros((ny, nref)), np.eye(ny)],
+                    [-rho**2 * Dr, rho * np.eye(ny)]])
+    Dzu = np.vstack([np.eye(nu), np.zeros((2 * ny, nu))])
+    Cy = np.block([[np.zeros((nref, ns + nr))], [Cs, np.zeros((ny, nr))]])
+    Dyw = np.block([[rho * np.eye(nref), np.zeros((nref, ny))], [np.zeros((ny, nref)), np.eye(ny)]])
+    Dyu = np.zeros((nref + ny, nu))
+    B = np.hstack([Bw, Bu])
+    C = np.vstack([Cz, Cy])
+    D = np.block([[Dzw, Dzu], [Dyw, Dyu]])
+    return A, B, C, D
+
+
+def _design_two_dof(lin, As, Bs, Cs, Z, gmin, wcs, rho, damping, order, parts) -> Design:
+    """`design_loop_shaping(..., degrees_of_freedom=2)`: the 2-DOF controller by SLICOT
+    SB10AD (`helidyn.analysis.hinf`, its γ checked), the prefilter W_i that makes the
+    DC gain from command to attitude I, and the Design."""
+    import control
+
+    from .hinf import _sb10ad_verified
+    from .robustness import stability_margin
+
+    reference = reference_model(wcs, damping)
+    A, B, C, D = two_dof_plant(As, Bs, Cs, Z, rho, reference)
+    ny = nref = Cs.shape[0]
+    nu = Bs.shape[1]
+    P = control.ss(A, B, C, D)
+    claimed, gamma, (AK, BK, CK, DK) = _sb10ad_verified(P, nref + ny, nu)
+    if order is not None:
+        if not 1 <= order < AK.shape[0]:
+            raise AnalysisError(f"order must be between 1 and {AK.shape[0] - 1}; got {order!r}")
+        Kr = control.balred(control.ss(AK, BK, CK, DK), order, method="matchdc")
+        AK, BK, CK, DK = (np.asarray(x, float) for x in (Kr.A, Kr.B, Kr.C, Kr.D))
+    K0 = DK - CK @ np.linalg.solve(AK, BK)  # DC gains [K1(0), K2(0)]
+    # W1 integrates: in steady state u_s = 0, so y = −K2(0)⁻¹ K1(0) ρ W_i r; W_i makes it r
+    Wi = np.linalg.inv(-np.linalg.solve(K0[:, nref:], K0[:, :nref]) * rho)
+    BKr = BK[:, :nref] @ (rho * Wi)
+    DKr = DK[:, :nref] @ (rho * Wi)
+    b = stability_margin((As, Bs, Cs, np.zeros((ny, nu))), (AK, BK[:, nref:], CK, DK[:, nref:]))
+    if b <= 0:
+        raise SynthesisError(f"the 2-DOF loop-shaping controller does not stabilise the shaped plant of "
+                             f"{lin.aircraft or 'the model'}; lower rho or raise order")
+    q = parts
+    controller = _controller_from_parts(AK, BKr, BK[:, nref:], CK, DKr, DK[:, nref:], q["A1"], q["B1"], q["C1"],
+                                        q["W1out"], q["K_in"], q["S"], q["meas"], q["tracked"], q["inputs"], q["cyc"])
+    cl = close_loop(lin, controller, q["inputs"])
+    poles = np.asarray(cl.poles())
+    if not np.all(poles.real < 0):
+        raise SynthesisError(f"2-DOF loop-shaping design of {lin.aircraft or 'the model'} gives an unstable closed "
+                             f"loop (largest real part {poles.real.max():.3g} 1/s); change rho or the crossovers")
+    Kfb = _feedback_part(controller, len(q["tracked"]))
+    n = q["A"].shape[0]
+    G = control.ss(q["A"], q["B"], np.eye(n)[[q["S"].index(s) for s in q["meas"]]], 0)
+
+    def loop(w):  # u = K y (positive): L = −K G at the plant input
+        return -frequency_response(Kfb, w) @ frequency_response(G, w)
+
+    weights = {"epsilon": b, "epsilon_max": 1.0 / gmin, "gamma_min": gmin, "gamma_two_dof": gamma,
+               "gamma_claimed": claimed, "rho": rho, "reference_damping": damping,
+               "reference": dict(zip("ABCD", reference)), "prefilter": Wi, "degrees_of_freedom": 2,
+               "crossover": dict(q["crossover"]), "integral_ratio": q["integral_ratio"],
+               "rolloff_ratio": q["rolloff_ratio"],
+               "W1": {"A": q["A1"], "B": q["B1"], "C": q["W1out"] @ q["C1"], "D": np.zeros((2, 2))},
+               "W_align": q["Wa"], "W1_gains": q["k"], "W2": np.eye(2), "K_inf": {"A": AK, "B": BK, "C": CK, "D": DK},
+               "K_inf_full_order": A.shape[0], "inner_gains": q["K_in"], "speed_gain": q["ku"],
+               "shaped": {"A": As, "B": Bs, "C": Cs, "D": np.zeros((2, 2))},
+               "cyclic_plant": {"A": q["Aa"], "B": q["Ba"], "C": q["Cy"], "D": np.zeros((2, 2))},
+               "rule": "fixed desired crossover per axis; W1 aligned and scaled on each speed's plant; "
+                       "reference model at the crossovers"}
+    return Design(kind="loop-shaping", controller=controller, closed_loop=cl, closed_loop_eigenvalues=poles,
+                  margins=loop_margins(loop, q["inputs"]), gamma=gamma, gamma_output_feedback=math.nan,
+                  K=np.zeros((q["B"].shape[1], 0)), feedback_states=tuple(q["meas"]), tracked=q["tracked"],
+                  inputs=q["inputs"], weights=weights, plant=lin)
+
+
+def _controller_from_parts(AK, BKr, BKy, CK, DKr, DKy, A1, B1, C1, W1out, K_in, states, meas, tracked, inputs, cyc):
+    """The whole controller from its command part (BKr, DKr) and its feedback part on the
+    attitudes (BKy, DKy): inputs [<tracked>_cmd; measured states], outputs `inputs`,
+    states [K; W1]: v = CK xk + DKr r + DKy y_att, u_cyc = W1 v, u += −K_in y."""
+    import control
+
+    nk, n1, m = AK.shape[0], A1.shape[0], len(inputs)
+    Sel = np.eye(len(meas))[[meas.index(s) for s in tracked]]  # y_att = Sel y
+    A = np.block([[AK, np.zeros((nk, n1))], [B1 @ CK, A1]])
+    Bm = np.vstack([BKy @ Sel, B1 @ DKy @ Sel])
+    Br = np.vstack([BKr, B1 @ DKr])
+    C = np.zeros((m, nk + n1))
+    C[cyc] = np.hstack([np.zeros((2, nk)), W1out @ C1])
+    Dm = -K_in[:, [states.index(s) for s in meas]]
+    return control.ss(A, np.hstack([Br, Bm]), C, np.hstack([np.zeros((m, len(tracked))), Dm]),
+                      inputs=[f"{s}_cmd" for s in tracked] + meas, outputs=list(inputs),
+                      states=[f"kinf{i}" for i in range(nk)] + [f"w1_{i}" for i in range(n1)])
 
 
 def _controller(AK, BK, CK, DK, K0, A1, B1, C1, W1out, K_in, states, meas, tracked, inputs, cyc):
