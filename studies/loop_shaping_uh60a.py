@@ -2,11 +2,12 @@
 
 At each speed, on the UH-60A's 8-state residualised model (the LQR on the 9-state one
 with the heading): the Glover–McFarlane loop-shaping design (`design_loop_shaping`, its
-weights by one rule at every speed), the mixed-sensitivity design (`design_hinf`) and
-the LQR (`design_lqr`). For each: ε (loop shaping), phase and gain margins per loop, the
-slowest closed-loop root on the design model, on the full model and on the full model
-with Keller's wake curvature (K_R = 1.5), the steady-state attitude error and the
-off-axis ratio at 1 s on the full model; then the ν-gap between the dynamic-inflow and
+weights by one rule at every speed), its two-degree-of-freedom form
+(``degrees_of_freedom=2``: a decoupled reference model followed), the mixed-sensitivity
+design (`design_hinf`) and the LQR (`design_lqr`). For each: ε (loop shaping), phase and
+gain margins per loop, the slowest closed-loop root on the design model, on the full
+model and on the full model with Keller's wake curvature (K_R = 1.5), the steady-state
+attitude error and the off-axis ratio at 1 s on the full model; then the ν-gap between the dynamic-inflow and
 the wake-curvature models as each design sees them, beside its b_{P,K}. With
 ``--free-wake``, the same against the thesis's free-wake linear model (Theodore 2000,
 Sec. 4.2; `linearize(..., inflow="free_wake")`, a few minutes per speed): the ν-gap, and
@@ -92,6 +93,7 @@ def designs(full):
     red, red9 = reduce(full), reduce(full, keep="rigid_body_with_heading")
     out = {}
     for name, build in (("loop shaping", lambda: design_loop_shaping(red)),
+                        ("loop shaping 2-DOF", lambda: design_loop_shaping(red, degrees_of_freedom=2)),
                         ("H-inf mixed sens.", lambda: design_hinf(red, method="slycot")),
                         ("LQR", lambda: design_lqr(red9))):
         with warnings.catch_warnings():
@@ -140,7 +142,7 @@ def run(speeds_kt, cache=None, *, free_wake=False, smoke=False):
             b = generalized_margin(d)
             gap = design_nu_gap(d, d.plant, other)
             eps = d.weights.get("epsilon", math.nan)
-            gap_s = _shaped_gap(d, red_kr) if name == "loop shaping" else math.nan
+            gap_s = _shaped_gap(d, red_kr) if name.startswith("loop shaping") else math.nan
             slow_red_kr = design_metrics(d, other).slowest_root
             row = dict(eps=eps, gap_shaped=gap_s, pm=d.margins.phase_margin, gm=d.margins.gain_margin,
                        design=max(d.closed_loop_eigenvalues.real), full=m.slowest_root, full_kr=m_kr.slowest_root,

@@ -209,18 +209,35 @@ def design_80_two_dof(uh60a_lin):
 
 def test_two_dof_loop_shaping_at_80_kt_is_decoupled_and_exact_on_the_full_model(design_80_two_dof, uh60a_lin):
     """The 2-DOF design's goal (issue: off-axis below 10 % of on-axis at 1 s) on the full
-    61-state model it was not designed on, zero steady-state error, and the γ SLICOT
-    claims equal to the γ its controller achieves on the generalized plant."""
+    61-state model it was not designed on, zero steady-state error, and the γ the
+    controller achieves on the generalized plant between the optimum and the γ asked."""
     from helidyn.analysis.design_metrics import design_metrics
 
     d = design_80_two_dof
     w = d.weights
-    assert w["degrees_of_freedom"] == 2 and w["gamma_claimed"] == pytest.approx(w["gamma_two_dof"], rel=1e-3)
+    assert w["degrees_of_freedom"] == 2
+    # SB10FD at 1.1 × the optimum: the closed loop achieves at most that, at least the optimum
+    assert w["gamma_two_dof_optimal"] * (1 - 1e-3) <= w["gamma_two_dof"] <= w["gamma_claimed"] * (1 + 1e-3)
     assert 0.2 < w["epsilon"] <= w["epsilon_max"]
     m = design_metrics(d, uh60a_lin[80])
     assert m.slowest_root < -0.01
     assert m.steady_state_error < 1e-4
     assert m.off_axis_1s < 0.10
+    # the controller is well conditioned (at SB10AD's optimum it has poles near 1e8 rad/s)
+    assert np.abs(np.linalg.eigvals(d.controller.A)).max() < 100.0
+
+
+def test_two_dof_loop_shaping_on_the_nonlinear_model_at_80_kt(design_80_two_dof, uh60a_lin, uh60a_trims):
+    """A 0.02 rad step in each axis around the nonlinear model (1 s): off-axis below 10 %
+    of on-axis, as on the full linear model, and the two within 2 % of the on-axis peak."""
+    from helidyn import simulate_closed_loop
+
+    for on, off in (("phi", "theta"), ("theta", "phi")):
+        r = simulate_closed_loop(design_80_two_dof, uh60a_trims[80], uh60a_lin[80], {on: 0.02}, t_end=1.0)
+        j, k = r.outputs.index(on), r.outputs.index(off)
+        assert 0.4 < r.nonlinear[-1, j] / 0.02 < 1.0
+        assert abs(r.nonlinear[-1, k]) < 0.10 * abs(r.nonlinear[-1, j])
+        assert r.difference(on) < 0.02
 
 
 def test_two_dof_loop_shaping_rejects_bad_arguments(uh60a_lin):

@@ -258,6 +258,38 @@ def _sb10ad_verified(P, no: int, m: int):
     return results[0]
 
 
+def _sb10fd_suboptimal(P, no: int, m: int, gamma: float):
+    """The H∞ controller of `P` at a fixed γ (SLICOT SB10FD; Glover & Doyle 1988), with
+    the γ its closed loop achieves (`hinf_norm` of the lower LFT, D22 = 0 assumed).
+
+    Above the optimum the central controller is well conditioned; at the optimum that
+    SB10AD iterates to, it tends to a descriptor system, whose finite-state form carries
+    poles of 1e8 rad/s and more (seen on the 2-DOF loop-shaping problem), which no fixed
+    step integrates.
+
+    Returns
+    -------
+    achieved : float
+    AK, BK, CK, DK : ndarray
+    """
+    from slycot import sb10fd
+    from slycot.exceptions import SlycotError
+
+    A, B, C, D = (np.asarray(x, float) for x in (P.A, P.B, P.C, P.D))
+    try:
+        AK, BK, CK, DK, _ = sb10fd(A.shape[0], B.shape[1], C.shape[0], m, no, gamma, A, B, C, D)
+    except (SlycotError, ValueError, ArithmeticError) as exc:
+        raise SynthesisError(f"H∞ synthesis (slycot SB10FD) found no controller at γ = {gamma:.4g}: {exc}") from exc
+    nw, nz = B.shape[1] - m, C.shape[0] - no
+    B1, B2, C1, C2 = B[:, :nw], B[:, nw:], C[:nz], C[nz:]
+    D11, D12, D21 = D[:nz, :nw], D[:nz, nw:], D[nz:, :nw]
+    Acl = np.block([[A + B2 @ DK @ C2, B2 @ CK], [BK @ C2, AK]])
+    Bcl = np.vstack([B1 + B2 @ DK @ D21, BK @ D21])
+    Ccl = np.hstack([C1 + D12 @ DK @ C2, D12 @ CK])
+    achieved = hinf_norm(Acl, Bcl, Ccl, D11 + D12 @ DK @ D21)
+    return achieved, AK, BK, CK, DK
+
+
 def _solve_lmi(prob: _Problem, states) -> _Solution:
     """State feedback by the bounded-real-lemma LMI; the weight states become the
     controller's, which measures the design model's `states`."""

@@ -56,7 +56,9 @@ damper on the pedal, heave damping and speed feedback on the collective):
    30th IEEE CDC, 1991; S&P §9.4.4, eq. 9.88). With one degree of freedom the command
    response is the feedback loop's own, and near crossover the axes stay coupled through
    whatever W_a leaves. The 2-DOF controller u_s = K₁ β + K₂ y_s, β = ρ r, is synthesised
-   (SLICOT SB10AD, γ checked on the closed loop) on the generalized plant that asks, with
+   (SLICOT: the optimal γ by SB10AD, the controller at `gamma_factor` times it by SB10FD,
+   its γ checked on the closed loop; at the optimum the controller degenerates, with
+   poles near 1e8 rad/s) on the generalized plant that asks, with
    weight ρ (`RHO`), for y_s to follow a decoupled reference model T_ref (`reference_model`:
    per axis ω_n²/(s² + 2ζω_n s + ω_n²), ω_n the axis's crossover, ζ = `REFERENCE_DAMPING`)
    while keeping robust stabilisation against the coprime-factor perturbation of step 3
@@ -83,7 +85,7 @@ CROSSOVER = {"phi": 2.5, "theta": 2.0}
 
 #: The 2-DOF design's model-following weight ρ (Skogestad & Postlethwaite §9.4.4 suggest
 #: 1 to 3).
-RHO = 1.5
+RHO = 2.0
 
 #: Damping ratio of the 2-DOF reference model (second order per axis, ω_n at the axis's
 #: crossover: about 0.68 of a step reached at 1 s in pitch, 0.80 in roll).
@@ -294,7 +296,8 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
     integral_ratio, rolloff_ratio : float
         W1's integral corner at ω_c/ρ_I and roll-off at ρ_R ω_c.
     gamma_factor : float
-        γ = gamma_factor γ_min (> 1; S&P suggest about 1.1).
+        γ = gamma_factor γ_min (> 1; S&P suggest about 1.1); with two degrees of freedom,
+        `gamma_factor` times the optimal γ of the 2-DOF problem.
     order : int, optional
         States of K∞ after balanced truncation (`control.balred`, DC gain matched);
         default: the full order (that of the shaped plant).
@@ -375,7 +378,7 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
     gmin, X, Z = ncf_margin(As, Bs, Cs)
     gamma = gamma_factor * gmin
     if degrees_of_freedom == 2:
-        return _design_two_dof(lin, As, Bs, Cs, Z, gmin, wcs, rho, reference_damping, order,
+        return _design_two_dof(lin, As, Bs, Cs, Z, gmin, wcs, rho, reference_damping, gamma_factor, order,
                                dict(A1=A1, B1=B1, C1=C1, W1out=W1out, K_in=K_in, S=S, meas=meas, tracked=tracked,
                                     inputs=inputs, cyc=cyc, A=A, B=B, crossover=crossover, Wa=Wa, k=k, ku=ku,
                                     integral_ratio=integral_ratio, rolloff_ratio=rolloff_ratio, Aa=Aa, Ba=Ba,
@@ -466,13 +469,14 @@ def two_dof_plant(As, Bs, Cs, Z, rho: float, reference):
     return A, B, C, D
 
 
-def _design_two_dof(lin, As, Bs, Cs, Z, gmin, wcs, rho, damping, order, parts) -> Design:
-    """`design_loop_shaping(..., degrees_of_freedom=2)`: the 2-DOF controller by SLICOT
-    SB10AD (`helidyn.analysis.hinf`, its γ checked), the prefilter W_i that makes the
-    DC gain from command to attitude I, and the Design."""
+def _design_two_dof(lin, As, Bs, Cs, Z, gmin, wcs, rho, damping, gamma_factor, order, parts) -> Design:
+    """`design_loop_shaping(..., degrees_of_freedom=2)`: the optimal γ of the 2-DOF
+    problem by SLICOT SB10AD, the controller at `gamma_factor` times it by SB10FD (its γ
+    checked on the closed loop; `helidyn.analysis.hinf`), the prefilter W_i that makes
+    the DC gain from command to attitude I, and the Design."""
     import control
 
-    from .hinf import _sb10ad_verified
+    from .hinf import _sb10ad_verified, _sb10fd_suboptimal
     from .robustness import stability_margin
 
     reference = reference_model(wcs, damping)
@@ -480,7 +484,9 @@ def _design_two_dof(lin, As, Bs, Cs, Z, gmin, wcs, rho, damping, order, parts) -
     ny = nref = Cs.shape[0]
     nu = Bs.shape[1]
     P = control.ss(A, B, C, D)
-    claimed, gamma, (AK, BK, CK, DK) = _sb10ad_verified(P, nref + ny, nu)
+    claimed, gamma_opt, _ = _sb10ad_verified(P, nref + ny, nu)
+    claimed = gamma_factor * gamma_opt
+    gamma, AK, BK, CK, DK = _sb10fd_suboptimal(P, nref + ny, nu, claimed)
     if order is not None:
         if not 1 <= order < AK.shape[0]:
             raise AnalysisError(f"order must be between 1 and {AK.shape[0] - 1}; got {order!r}")
@@ -511,7 +517,7 @@ def _design_two_dof(lin, As, Bs, Cs, Z, gmin, wcs, rho, damping, order, parts) -
         return -frequency_response(Kfb, w) @ frequency_response(G, w)
 
     weights = {"epsilon": b, "epsilon_max": 1.0 / gmin, "gamma_min": gmin, "gamma_two_dof": gamma,
-               "gamma_claimed": claimed, "rho": rho, "reference_damping": damping,
+               "gamma_claimed": claimed, "gamma_two_dof_optimal": gamma_opt, "rho": rho, "reference_damping": damping,
                "reference": dict(zip("ABCD", reference)), "prefilter": Wi, "degrees_of_freedom": 2,
                "crossover": dict(q["crossover"]), "integral_ratio": q["integral_ratio"],
                "rolloff_ratio": q["rolloff_ratio"],
