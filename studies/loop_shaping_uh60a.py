@@ -12,7 +12,8 @@ the wake-curvature models as each design sees them, beside its b_{P,K}. With
 ``--free-wake``, the same against the thesis's free-wake linear model (Theodore 2000,
 Sec. 4.2; `linearize(..., inflow="free_wake")`, a few minutes per speed): the ν-gap, and
 each design's slowest root, steady-state error and off-axis ratio on it. Writes
-`reports/loop_shaping_uh60a.pdf` (the tables) and prints them.
+`reports/loop_shaping_uh60a.pdf` (a page of bar charts, then the tables) and prints the
+tables.
 
     python studies/loop_shaping_uh60a.py [--smoke] [--free-wake] [--out DIR] [--cache DIR]
 
@@ -215,6 +216,53 @@ def free_wake_table(rows) -> list[str]:
     return lines
 
 
+#: The issue's decoupling goal: off-axis below this fraction of on-axis at 1 s.
+OFF_AXIS_GOAL = 0.10
+
+
+def figure(rows):
+    """One page: per speed and design, the off-axis ratio at 1 s (with the goal), the
+    on-axis fraction at 1 s, and the ν-gap to the wake-curvature model beside b_{P,K}."""
+    import matplotlib.pyplot as plt
+
+    from helidyn.report.pdf import A4
+
+    ok = [(kt, name, r) for kt, name, r in rows if not isinstance(r, str)]
+    speeds = sorted({kt for kt, _, _ in ok})
+    names = list(dict.fromkeys(name for _, name, _ in ok))
+    fig, axes = plt.subplots(3, 1, figsize=A4)
+    width = 0.8 / max(len(names), 1)
+    x = np.arange(len(speeds))
+    for i, name in enumerate(names):
+        by_kt = {kt: r for kt, n, r in ok if n == name}
+        pos = x - 0.4 + (i + 0.5) * width
+        get = lambda key: [by_kt[kt][key] if kt in by_kt else np.nan for kt in speeds]  # noqa: E731
+        axes[0].bar(pos, np.abs(get("off")), width, label=name)
+        axes[1].bar(pos, get("on"), width, label=name)
+        axes[2].bar(pos, get("gap"), width, label=f"{name}: ν-gap", alpha=0.45, color=f"C{i}")
+        axes[2].plot(pos, get("b"), "o", color=f"C{i}", label=f"{name}: b_P,K")
+    axes[0].axhline(OFF_AXIS_GOAL, color="k", ls="--", lw=1, label="goal 0.10")
+    axes[0].set_yscale("log")
+    axes[0].set_ylim(0.02, 8.0)  # room for the legend above the bars
+    axes[0].set_ylabel("|off-axis| / on-axis at 1 s")
+    axes[0].set_title("Decoupling: off-axis attitude after a step in the other axis (full 61-state model)",
+                      fontsize=10)
+    axes[1].set_ylabel("on-axis fraction at 1 s")
+    axes[1].set_ylim(0.0, 1.0)
+    axes[1].set_title("Speed of response: attitude reached at 1 s (fraction of the command)", fontsize=10)
+    axes[2].set_ylabel("ν-gap (bars), b_P,K (dots)")
+    axes[2].set_ylim(0.0, 1.05)
+    axes[2].set_title("Robustness to wake curvature (K_R = 1.5): stable on it if ν-gap < b_P,K", fontsize=10)
+    for ax in axes:
+        ax.set_xticks(x, [f"{kt:g} kt" for kt in speeds])
+        ax.grid(True, axis="y", alpha=0.3)
+    axes[0].legend(fontsize=7, ncol=5, loc="upper center")
+    axes[2].legend(fontsize=6, ncol=2, loc="upper left")
+    fig.suptitle("UH-60A attitude designs per speed", fontsize=13, weight="bold")
+    fig.tight_layout(rect=(0, 0, 1, 0.97))
+    return fig
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--smoke", action="store_true", help="80 kt only")
@@ -230,7 +278,8 @@ def main(argv=None) -> int:
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     write_pdf(os.fspath(out / "loop_shaping_uh60a.pdf"),
-              [text_page("UH-60A attitude designs: loop shaping, mixed sensitivity, LQR", lines, fontsize=6.5)])
+              [figure(rows),
+               text_page("UH-60A attitude designs: loop shaping, mixed sensitivity, LQR", lines, fontsize=6.5)])
     return 0
 
 
