@@ -4,6 +4,7 @@ files written by helidyn 0.1.0 (`tests/data/legacy_linear`) still load."""
 from __future__ import annotations
 
 import dataclasses
+import math
 import pathlib
 
 import numpy as np
@@ -30,13 +31,19 @@ def toy() -> LinearModel:
 
 
 def assert_same(a: LinearSystem, b: LinearSystem) -> None:
-    """Same class and same stored fields (the trim is not stored)."""
+    """Same class and same stored fields (the trim is not stored); floating-point
+    values to 1e-12 relative, since a model recomputed here (`reduce`'s error measure,
+    from SVDs) carries the round-off of this machine's LAPACK, not the recording's."""
     assert type(a) is type(b)
     for f in dataclasses.fields(a):
         if "stored" in f.metadata:
             x, y = getattr(a, f.name), getattr(b, f.name)
-            if isinstance(x, np.ndarray):
+            if isinstance(x, np.ndarray) and np.issubdtype(x.dtype, np.inexact):
+                np.testing.assert_allclose(x, y, rtol=1e-12, atol=0.0, err_msg=f.name)
+            elif isinstance(x, np.ndarray):
                 np.testing.assert_array_equal(x, y, err_msg=f.name)
+            elif isinstance(x, float):
+                assert (x != x and y != y) or math.isclose(x, y, rel_tol=1e-12), f.name
             else:
                 assert x == y or (x != x and y != y), f.name
 

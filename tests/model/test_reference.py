@@ -32,13 +32,18 @@ TOL = 1e-12
 
 
 def _model(case, aircraft, options):
+    """The case's model, with the blade modes it was recorded with where the file has
+    them (`record_reference.modes_held`: the UH-60A's modes differ between LAPACK
+    builds by far more than the 1e-12 asked of the kernel)."""
     options = dict(options)
-    if options.get("element_inflow") == "random":
-        base = Model(rec.aircraft_data(aircraft))
-        options["element_inflow"] = ElementInflow(radii=base.rotor.ra, coefficients=REF[f"{case}/ei_coefficients"],
-                                                  rate_coefficients=REF[f"{case}/ei_rate_coefficients"],
-                                                  reference_rates=REF[f"{case}/ei_reference_rates"])
-    return Model(rec.aircraft_data(aircraft), **options)
+    with rec.modes_held(rec.recorded_modes(REF, case)):
+        if options.get("element_inflow") == "random":
+            base = Model(rec.aircraft_data(aircraft))
+            options["element_inflow"] = ElementInflow(radii=base.rotor.ra,
+                                                      coefficients=REF[f"{case}/ei_coefficients"],
+                                                      rate_coefficients=REF[f"{case}/ei_rate_coefficients"],
+                                                      reference_rates=REF[f"{case}/ei_reference_rates"])
+        return Model(rec.aircraft_data(aircraft), **options)
 
 
 def _close(name, got, want):
@@ -58,7 +63,8 @@ def test_kernel_reproduces_the_frozen_reference(case, aircraft, options):
     _close("rhs of one state", single, REF[f"{case}/ydot"][0])
     got = rec.diagnostics(model.evaluate(y, u, psi))
     keys = [k.split("/", 1)[1] for k in REF.files if k.startswith(case + "/")]
-    expected = {k for k in keys if k not in ("y", "u", "psi", "dy", "du", "ydot_directional") and not k.startswith("ei_")}
+    expected = {k for k in keys if k not in ("y", "u", "psi", "dy", "du", "ydot_directional")
+                and not k.startswith(("ei_", "modes."))}
     assert expected == set(got), f"diagnostics fields differ: {sorted(expected ^ set(got))}"
     for key in sorted(expected):
         _close(key, got[key], REF[f"{case}/{key}"])

@@ -17,8 +17,8 @@ function computes each analysis (`_analyse` calls them in turn) and one draws ea
 9. H∞ mixed-sensitivity attitude design (SLICOT and LMI γ), on the full model;
 10. H∞ loop shaping (Glover–McFarlane) at each speed: singular values of the plant G,
     the shaped plant Gs = W2 G W1 and the loop Gs K∞, ε, the steps on the full model;
-11. the attitude designs compared at each speed (loop shaping, H∞ mixed sensitivity,
-    LQR): margins table, b_{P,K} against the ν-gap to the model with Keller's wake
+11. the attitude designs compared at each speed (loop shaping with one and with two
+    degrees of freedom, H∞ mixed sensitivity, LQR): margins table, b_{P,K} against the ν-gap to the model with Keller's wake
     curvature (`WAKE_CURVATURE`, one more trim and linearization per speed), slowest
     roots, steps at the design speed;
 12. ADS-33E-PRF bandwidth and phase delay of the bare airframe;
@@ -352,7 +352,8 @@ class _Results:
         (`helidyn.analysis.genhel`); None but for the UH-60A.
     hq : list of (float, str, HQResult or Exception)
     loop_shaping : _LoopShaping or None
-        The attitude designs at each speed (loop shaping, H∞ mixed sensitivity, LQR).
+        The attitude designs at each speed (loop shaping with one and two degrees of
+        freedom, H∞ mixed sensitivity, LQR).
     """
 
     ac: object
@@ -641,7 +642,7 @@ def _handling(speeds_kt, lins) -> list:
 WAKE_CURVATURE = 1.5
 
 #: The attitude designs of the loop-shaping page, in the order shown.
-_DESIGN_NAMES = ("loop shaping", "H∞ mixed sensitivity", "LQR")
+_DESIGN_NAMES = ("loop shaping", "loop shaping 2-DOF", "H∞ mixed sensitivity", "LQR")
 
 
 @dataclass(frozen=True)
@@ -781,6 +782,7 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
         red, red9 = reduce(lin), reduce(lin, keep="rigid_body_with_heading")
         mine = {"H∞ mixed sensitivity": None if isinstance(hinf, str) else hinf.design, "LQR": lqr.design}
         builds = {"loop shaping": lambda: design_loop_shaping(red),
+                  "loop shaping 2-DOF": lambda: design_loop_shaping(red, degrees_of_freedom=2),
                   "H∞ mixed sensitivity": lambda: design_hinf(red, method="slycot"),
                   "LQR": lambda: design_lqr(red9)}
         full_kr = kr.get(s)
@@ -1494,7 +1496,7 @@ def _designs_page(r: _Results, ls: _LoopShaping):
     for j, name in enumerate(_DESIGN_NAMES):
         rows = [ls.designs.get((s, name)) for s in r.speeds_kt]
         good = [row is not None and not isinstance(row.design, str) for row in rows]
-        xj = x + (j - 1) * width
+        xj = x + (j - (len(_DESIGN_NAMES) - 1) / 2) * width
         b = [row.b if g else np.nan for row, g in zip(rows, good)]
         gap = [row.gap if g else np.nan for row, g in zip(rows, good)]
         a_b.bar(xj, b, width, color=f"C{j}", label=f"b_P,K {name}")
@@ -1504,7 +1506,7 @@ def _designs_page(r: _Results, ls: _LoopShaping):
         a_r.bar(xj, slow, width, color=f"C{j}", label=name)
         a_r.plot(xj, slow_kr, "v", color="k", ms=5, label=f"closed, K_R = {WAKE_CURVATURE:g}" if j == 0 else None)
     open_kr = [ls.kr_open_loop.get(s, np.nan) for s in r.speeds_kt]
-    a_r.plot(x, open_kr, "_", color="C3", ms=28, mew=2, label=f"open loop, K_R = {WAKE_CURVATURE:g}")
+    a_r.plot(x, open_kr, "_", color="C7", ms=28, mew=2, label=f"open loop, K_R = {WAKE_CURVATURE:g}")
     for a in (a_b, a_r):
         a.set_xticks(x, [f"{s:g} kt" for s in r.speeds_kt], fontsize=8)
         a.tick_params(axis="y", labelsize=7)
@@ -1540,7 +1542,8 @@ def _designs_page(r: _Results, ls: _LoopShaping):
         a.tick_params(labelsize=7)
         a.grid(True, alpha=0.3)
         a.legend(fontsize=7, loc="center right")
-    _suptitle(fig, f"{r.ac.name}: attitude designs per speed, loop shaping beside H∞ mixed sensitivity and LQR\n"
+    _suptitle(fig, f"{r.ac.name}: attitude designs per speed, loop shaping (1- and 2-DOF) beside H∞ mixed "
+              "sensitivity and LQR\n"
               f"Loop shaping and LQR at every speed, H∞ mixed sensitivity at {r.speeds_kt[ls.k_mid]:g} kt (the "
               f"report's design); {ls.note}; the designs and models of these two pages took {ls.elapsed:.0f} s.",
               fontsize=9)
