@@ -9,6 +9,10 @@ modes recorded beside them):
 
     python tests/data/record_reference.py --outputs-of uh60a,uh60a_kr
 
+or to add the blade modes of cases whose outputs the model reproduces as it stands:
+
+    python tests/data/record_reference.py --modes-of bo105,lynx
+
 The file was recorded from the model as it stood before its physics moved into one
 compiled kernel (the plain-numpy `Model.evaluate` of commit b99f6a4), so that the
 kernel can be held to it (`tests/model/test_reference.py`). It holds, for a spread
@@ -26,6 +30,15 @@ with the control rates zeroed, the kernel reproduced every old case to 1e-15 exc
 that state (1e-5 of scale); the rates moved ẏ by at most 1e-3 of scale. The Bo105,
 Lynx and Puma cases (rigid blades: the pitch rate has no degree of freedom to act
 on) were unchanged and are still the plain-numpy model's.
+
+Every case now also carries the blade modes its outputs were computed with
+(``<case>/modes.*``), and the test builds its models with them (`modes_held`): the
+kernel is checked apart from the modal solution. The nine UH-60A cases' outputs were
+re-recorded once more, at their recorded inputs and with no change of the physics,
+because a fresh environment's LAPACK gave the UH-60A's ill-conditioned eigenproblem
+modes 5e-4 away from the recording's (the landed code reproduced the new outputs
+exactly given the new modes); the other cases' modes were added as the model computed
+them, reproducing their outputs to 1e-15.
 """
 
 from __future__ import annotations
@@ -238,8 +251,35 @@ def rerecord_outputs(cases):
     print(f"wrote {OUT} ({OUT.stat().st_size / 1024:.0f} KiB)", file=sys.stderr)
 
 
+def record_modes(cases):
+    """Add to `cases` the blade modes the model computes now, leaving their outputs
+    as they are: for cases whose outputs these modes reproduce (checked here to 1e-12),
+    so that a later change of the modal solution leaves the kernel's check intact."""
+    ref = dict(np.load(OUT))
+    for case, aircraft, options in CASES:
+        if case not in cases:
+            continue
+        options = dict(options)
+        if options.get("element_inflow") == "random":
+            options["element_inflow"] = ElementInflow(
+                radii=Model(aircraft_data(aircraft)).rotor.ra, coefficients=ref[f"{case}/ei_coefficients"],
+                rate_coefficients=ref[f"{case}/ei_rate_coefficients"], reference_rates=ref[f"{case}/ei_reference_rates"])
+        model = Model(aircraft_data(aircraft), **options)
+        want = ref[f"{case}/ydot"]
+        err = np.abs(model.rhs(ref[f"{case}/y"], ref[f"{case}/u"], ref[f"{case}/psi"]) - want).max() / np.abs(want).max()
+        if err > 1e-12:
+            raise SystemExit(f"{case}: the model's outputs differ from the record by {err:.2e}; not adding its modes")
+        for key, value in mode_record(model.rotor.modes).items():
+            ref[f"{case}/{key}"] = value
+        print(f"{case}: modes recorded (outputs reproduced to {err:.1e})", file=sys.stderr)
+    np.savez_compressed(OUT, **ref)
+    print(f"wrote {OUT} ({OUT.stat().st_size / 1024:.0f} KiB)", file=sys.stderr)
+
+
 if __name__ == "__main__":
     if len(sys.argv) > 2 and sys.argv[1] == "--outputs-of":
         rerecord_outputs(sys.argv[2].split(","))
+    elif len(sys.argv) > 2 and sys.argv[1] == "--modes-of":
+        record_modes(sys.argv[2].split(","))
     else:
         record()

@@ -6,7 +6,10 @@ kernel (the plain-numpy evaluation; `tests/data/record_reference.py` says how), 
 tables and Padfield's polynomials, a clockwise rotor, both inflow models, the
 isolated rotor, wake curvature, dissimilar blades, a prescribed element inflow, a
 tabulated lag damper (the UH-60A cases re-recorded from the kernel for two deliberate
-changes of the physics; `tests/data/record_reference.py` says which). Each output must agree to 1e-12 of its own scale: the largest
+changes of the physics and once for a new LAPACK's blade modes;
+`tests/data/record_reference.py` says which). Each case's model is built with the blade
+modes recorded with it, so the kernel is checked apart from the modal solution (whose
+own checks are in tests/physics). Each output must agree to 1e-12 of its own scale: the largest
 magnitude of that output over the case's states (a floor of 1e-300 keeps exact zeros
 exact). Summation order differs between the two implementations, so exact equality
 is not expected; 1e-12 is a thousand times the round-off of these sums.
