@@ -223,6 +223,16 @@ def record():
     print(f"wrote {OUT} ({OUT.stat().st_size / 1024:.0f} KiB)", file=sys.stderr)
 
 
+def recorded_options(ref, case: str, aircraft: str, options: dict) -> dict:
+    """The case's Model options, its prescribed element inflow rebuilt from the record."""
+    options = dict(options)
+    if options.get("element_inflow") == "random":
+        options["element_inflow"] = ElementInflow(
+            radii=Model(aircraft_data(aircraft)).rotor.ra, coefficients=ref[f"{case}/ei_coefficients"],
+            rate_coefficients=ref[f"{case}/ei_rate_coefficients"], reference_rates=ref[f"{case}/ei_reference_rates"])
+    return options
+
+
 def rerecord_outputs(cases):
     """Rewrite the outputs of `cases` (names of `CASES`) from the model as it stands, at
     their recorded states, controls and directions, with their blade modes recorded
@@ -231,11 +241,7 @@ def rerecord_outputs(cases):
     for case, aircraft, options in CASES:
         if case not in cases:
             continue
-        options = dict(options)
-        if options.get("element_inflow") == "random":
-            options["element_inflow"] = ElementInflow(
-                radii=Model(aircraft_data(aircraft)).rotor.ra, coefficients=ref[f"{case}/ei_coefficients"],
-                rate_coefficients=ref[f"{case}/ei_rate_coefficients"], reference_rates=ref[f"{case}/ei_reference_rates"])
+        options = recorded_options(ref, case, aircraft, options)
         modes = Model(aircraft_data(aircraft), **options).rotor.modes
         with modes_held(modes):
             model = Model(aircraft_data(aircraft), **options)
@@ -259,11 +265,7 @@ def record_modes(cases):
     for case, aircraft, options in CASES:
         if case not in cases:
             continue
-        options = dict(options)
-        if options.get("element_inflow") == "random":
-            options["element_inflow"] = ElementInflow(
-                radii=Model(aircraft_data(aircraft)).rotor.ra, coefficients=ref[f"{case}/ei_coefficients"],
-                rate_coefficients=ref[f"{case}/ei_rate_coefficients"], reference_rates=ref[f"{case}/ei_reference_rates"])
+        options = recorded_options(ref, case, aircraft, options)
         model = Model(aircraft_data(aircraft), **options)
         want = ref[f"{case}/ydot"]
         err = np.abs(model.rhs(ref[f"{case}/y"], ref[f"{case}/u"], ref[f"{case}/psi"]) - want).max() / np.abs(want).max()

@@ -24,7 +24,6 @@ import numpy as np
 import pytest
 
 from helidyn import Model
-from helidyn.physics.inflow import ElementInflow
 
 DATA = pathlib.Path(__file__).resolve().parent.parent / "data"
 sys.path.insert(0, str(DATA))
@@ -38,15 +37,8 @@ def _model(case, aircraft, options):
     """The case's model, with the blade modes it was recorded with where the file has
     them (`record_reference.modes_held`: the UH-60A's modes differ between LAPACK
     builds by far more than the 1e-12 asked of the kernel)."""
-    options = dict(options)
     with rec.modes_held(rec.recorded_modes(REF, case)):
-        if options.get("element_inflow") == "random":
-            base = Model(rec.aircraft_data(aircraft))
-            options["element_inflow"] = ElementInflow(radii=base.rotor.ra,
-                                                      coefficients=REF[f"{case}/ei_coefficients"],
-                                                      rate_coefficients=REF[f"{case}/ei_rate_coefficients"],
-                                                      reference_rates=REF[f"{case}/ei_reference_rates"])
-        return Model(rec.aircraft_data(aircraft), **options)
+        return Model(rec.aircraft_data(aircraft), **rec.recorded_options(REF, case, aircraft, options))
 
 
 def _close(name, got, want):
