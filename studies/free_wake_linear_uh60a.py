@@ -42,7 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from helidyn import FlightCondition, Model, identify_inflow, linearize, load_aircraft, modes, trim, trim_with_wake
-from helidyn.analysis.compare import off_axis_ratio
+from helidyn.analysis.compare import compare_linear
 from helidyn.report.pdf import text_page, write_pdf
 from helidyn.units import KNOT
 from helidyn.wake import forward_flight_wake_options
@@ -93,46 +93,22 @@ def run_case(model, speed_kt: float, smoke: bool):
     return wt, lin, seconds, ident
 
 
-def mode_table(lin: dict, max_frequency: float = 10.0):
-    """Rows (name, eigenvalue per model) of the named modes of the dynamic-inflow model
-    below `max_frequency` (one per complex pair, the heading root left out). Each other
-    model's eigenvalue is its mode of the same name (`helidyn.modes`; the nearest of
-    them), else its nearest eigenvalue of the upper half-plane below 2.5 `max_frequency`;
-    each used once."""
-    tables = {k: modes(v) for k, v in lin.items()}
-    ref = tables["dynamic inflow"]
-    keep = [(n, e) for n, e in zip(ref.names, ref.eigenvalues)
-            if 1e-6 < abs(e) <= max_frequency and e.imag >= 0.0]
-    rows = {name: [e] for name, e in keep}
-    for label in LABELS[1:]:
-        t = tables[label]
-        pool = [(n, e) for n, e in zip(t.names, t.eigenvalues) if 1e-6 < abs(e) <= 2.5 * max_frequency and e.imag >= 0]
-        used = set()
-        for name, e in keep:
-            free = [(i, n, ev) for i, (n, ev) in enumerate(pool) if i not in used]
-            same = [f for f in free if f[1] == name] or free
-            if not same:
-                rows[name].append(complex("nan"))
-                continue
-            i, _, ev = min(same, key=lambda f: abs(f[2] - e))
-            used.add(i)
-            rows[name].append(ev)
-    return list(rows.items())
-
-
 def summary_lines(speed_kt, wt, lin, seconds, ident):
     where = "hover" if speed_kt == 0.0 else f"{speed_kt:g} kt"
     lines = [f"--- UH-60A {where} ---", wt.summary(), "", "wake-identified inflow (helidyn.identify_inflow):", *ident.table().splitlines(), "",
              f"{'mode':<16}" + "".join(f"{label:>16}" for label in LABELS)]
-    for name, row in mode_table(lin):
-        lines.append(f"{name:<16.16}" + "".join(f"{e.real:>8.3f}{e.imag:>+7.3f}j" for e in row))
+    # the dynamic-inflow model's named modes, each model's of the same name beside them
+    cmp = compare_linear(*(lin[k] for k in LABELS), labels=LABELS)
+    for name, row in zip(cmp.names, cmp.eigenvalues):
+        lines.append(f"{name:<16.16}" + "".join(f"{e.real:>8.3f}{e.imag:>+7.3f}j" if np.isfinite(e) else f"{'-':>16}"
+                                                for e in row))
     for label in ("hybrid", "free wake", "frozen geometry", "wake-identified"):
         ev = np.linalg.eigvals(lin[label].A)
         ev = np.sort_complex(ev[(np.abs(ev) > 1e-6) & (np.abs(ev) < 15.0) & (ev.imag >= 0.0)])
         lines.append(f"{label}, all below 15 rad/s: " + ", ".join(f"{e.real:.3f}{e.imag:+.3f}j" for e in ev))
     lines += ["", f"{'off-axis at 1 s':<16}" + "".join(f"{label:>16}" for label in LABELS)]
-    for key, axis in (("q/p, lat. cyclic", "roll"), ("p/q, long. cyc.", "pitch")):
-        lines.append(f"{key:<16}" + "".join(f"{off_axis_ratio(lin[k], axis=axis):>16.3f}" for k in LABELS))
+    for key, short in (("q/p, lateral cyclic", "q/p, lat. cyclic"), ("p/q, longitudinal cyclic", "p/q, long. cyc.")):
+        lines.append(f"{short:<16}" + "".join(f"{r:>16.3f}" for r in cmp.off_axis[key]))
     info = lin["free wake"].wake_info
     lines += ["", "seconds: " + ", ".join(f"{k} {v:.1f}" for k, v in seconds.items()),
               f"free-wake sensitivities: {len(info['products'])} columns, "

@@ -26,3 +26,30 @@ def test_hover_free_wake_against_pitt_peters(uh60a_model, uh60a_trims):
     assert c.wake[0] == pytest.approx(c.pitt_peters[0], rel=0.10)
     assert c.thrust_wake == pytest.approx(c.thrust_trim, rel=0.10)
     assert abs(c.wake[1]) < 0.1 * c.wake[0] and abs(c.wake[2]) < 0.1 * c.wake[0]
+
+
+def test_compare_linear_of_three_models_matches_by_name_and_checks_labels(uh60a_lin):
+    """Three models (hover, hover, 80 kt): the two hover columns identical, every row
+    named by the first model, the 80 kt column its own eigenvalues of those names
+    where it has them; the off-axis ratios a tuple per model; labels checked."""
+    import numpy as np
+
+    from helidyn import modes
+    from helidyn.analysis.compare import compare_linear
+    from helidyn.errors import AnalysisError
+
+    h, f = uh60a_lin[0], uh60a_lin[80]
+    cmp = compare_linear(h, h, f, labels=("hover", "hover again", "80 kt"))
+    assert cmp.eigenvalues.shape == (len(cmp.names), 3) and len(cmp.names) >= 6
+    np.testing.assert_array_equal(cmp.eigenvalues[:, 0], cmp.eigenvalues[:, 1])
+    assert all(0.0 < abs(e) <= 10.0 for e in cmp.eigenvalues[:, 0])  # no heading root, none above the limit
+    fast = modes(f)
+    for name, e in zip(cmp.names, cmp.eigenvalues[:, 2]):
+        if name in fast.names and np.isfinite(e):
+            assert e in set(fast.eigenvalues) or np.conj(e) in set(fast.eigenvalues)
+    assert all(len(v) == 3 for v in cmp.off_axis.values())
+    assert "80 kt" in cmp.table().splitlines()[0]
+    with pytest.raises(AnalysisError, match="labels are needed"):
+        compare_linear(h, h, f)
+    with pytest.raises(AnalysisError, match="labels must name each"):
+        compare_linear(h, f, labels=("one",))

@@ -6,9 +6,10 @@ and sets the two inflows side by side: the linear-inflow fit (λ0, λs, λc) of 
 trim, the longitudinal gradient k_x = λc/λ0 of each and of Drees (1949), and the thrust
 coefficient each inflow gives on the trim's blade motion and controls.
 
-`compare_linear` sets two linear models of the same aircraft and flight condition side
-by side — typically the Pitt–Peters one and the one linearized about the trim with the
-free wake (`helidyn.trim_with_wake`): the named rigid-body and rotor eigenvalues, matched
+`compare_linear` sets linear models of the same aircraft and flight condition side by
+side — typically the Pitt–Peters one and the ones with the free wake (the hybrid of
+`helidyn.trim_with_wake`, the thesis's `linearize(..., inflow="free_wake")`, the
+wake-identified inflow): the named rigid-body and rotor eigenvalues, matched
 by name and distance, and the off-axis rate response to a cyclic step
 (`off_axis_ratio`), the quantity whose sign the free wake corrects in Theodore (2000):
 with dynamic inflow alone the pitch-rate response to lateral cyclic, and the roll-rate
@@ -209,71 +210,102 @@ def off_axis_ratio(lin, *, axis: str = "roll", time: float = 1.0) -> float:
 
 @dataclass(frozen=True)
 class LinearComparison:
-    """Two linear models of one condition side by side.
+    """Linear models of one condition side by side.
 
     Attributes
     ----------
-    labels : tuple of str, shape (2,)
+    labels : tuple of str, shape (n_models,)
     names : tuple of str
-        Mode names of the matched pairs (first model's).
-    eigenvalues : ndarray of complex, shape (n_pairs, 2)
-        Matched eigenvalues (upper half-plane of each pair) [1/s].
+        Mode names of the matched rows (the first model's).
+    eigenvalues : ndarray of complex, shape (n_rows, n_models)
+        Matched eigenvalues (upper half-plane of each pair) [1/s]; NaN where a model
+        has none left to match.
     off_axis : dict of str to tuple of float
         ``"q/p, lateral cyclic"`` and ``"p/q, longitudinal cyclic"``: `off_axis_ratio` of
-        each model at `time`.
+        each model at `time`, in the order of `labels`.
     time : float
         [s].
     """
 
-    labels: tuple[str, str]
+    labels: tuple[str, ...]
     names: tuple[str, ...]
     eigenvalues: np.ndarray
     off_axis: dict
     time: float
 
     def table(self) -> str:
-        """The comparison as text."""
-        a, b = self.labels
-        lines = [f"{'mode':<22}{a:>22}{b:>22}"]
-        for name, (ea, eb) in zip(self.names, self.eigenvalues):
-            lines.append(f"{name:<22}{ea.real:>11.3f}{ea.imag:>+10.3f}j{eb.real:>11.3f}{eb.imag:>+10.3f}j")
+        """The comparison as text, a column per model."""
+        width = max(18, *(len(label) + 2 for label in self.labels))
+        lines = [f"{'mode':<22}" + "".join(f"{label:>{width}}" for label in self.labels)]
+        for name, row in zip(self.names, self.eigenvalues):
+            lines.append(f"{name:<22.22}" + "".join(f"{e.real:>{width - 8}.3f}{e.imag:>+7.3f}j" for e in row))
         lines.append("")
-        for key, (ra, rb) in self.off_axis.items():
-            lines.append(f"{key + f' at {self.time:g} s':<40}{ra:>12.3f}{rb:>12.3f}")
+        for key, ratios in self.off_axis.items():
+            lines.append(f"{key + f' at {self.time:g} s':<40}" + "".join(f"{r:>12.3f}" for r in ratios))
         return "\n".join(lines)
 
 
-def compare_linear(lin_a, lin_b, *, labels=("dynamic inflow", "free wake"), max_frequency: float = 10.0,
+def compare_linear(lin_a, lin_b, *others, labels=None, max_frequency: float = 10.0, search_ratio: float = 2.5,
                    time: float = 1.0) -> LinearComparison:
-    """Match the named modes of two linear models below `max_frequency` [rad/s] and
-    compare their off-axis responses.
+    """Match the named modes of linear models of one condition and compare their
+    off-axis responses.
 
-    Each mode of `lin_a` (one per complex pair) is paired with the nearest eigenvalue of
-    `lin_b` that carries the same name, or the nearest of any name if none does; each
-    eigenvalue of `lin_b` is used once."""
+    Parameters
+    ----------
+    lin_a, lin_b, *others : LinearSystem
+        The models; the first one's modes are the rows.
+    labels : sequence of str, optional
+        One per model; default ("dynamic inflow", "free wake") for two models.
+    max_frequency : float
+        The rows: the first model's modes with 1e-6 < |λ| ≤ this [rad/s], one per
+        complex pair (the heading's zero root left out).
+    search_ratio : float
+        The other models' eigenvalues are searched up to `search_ratio` · `max_frequency`
+        (the free wake moves the UH-60A's regressing flap from 5.4 to 14.7 rad/s in hover).
+    time : float
+        Of the off-axis ratios [s].
+
+    Returns
+    -------
+    LinearComparison
+
+    Notes
+    -----
+    For each row, in order of |λ|, each other model gives its unused eigenvalue of the
+    same name (`helidyn.modes`) nearest to the row's, or the nearest of any name if no
+    such one is left; NaN when none is left.
+    """
     from .modes import modes
 
-    ta, tb = modes(lin_a), modes(lin_b)
+    lins = (lin_a, lin_b, *others)
+    if labels is None:
+        if len(lins) != 2:
+            raise AnalysisError(f"labels are needed for {len(lins)} models (one each)")
+        labels = ("dynamic inflow", "free wake")
+    labels = tuple(str(x) for x in labels)
+    if len(labels) != len(lins):
+        raise AnalysisError(f"labels must name each of the {len(lins)} models; got {len(labels)}: {labels}")
+    if not (max_frequency > 0 and search_ratio >= 1):
+        raise AnalysisError(f"max_frequency must be positive and search_ratio at least 1; got {max_frequency!r}, "
+                            f"{search_ratio!r}")
 
-    def pick(t):
-        keep = [(n, e) for n, e in zip(t.names, t.eigenvalues) if abs(e) <= max_frequency and e.imag >= 0.0]
-        return keep
+    def pick(lin, limit):
+        t = modes(lin)
+        return [(n, e) for n, e in zip(t.names, t.eigenvalues) if 1e-6 < abs(e) <= limit and e.imag >= 0.0]
 
-    a, b = pick(ta), pick(tb)
-    used = set()
-    names, pairs = [], []
-    for name, ea in sorted(a, key=lambda ne: abs(ne[1])):
-        free = [(i, nb, eb) for i, (nb, eb) in enumerate(b) if i not in used]
-        if not free:
-            break
-        same = [f for f in free if f[1] == name] or free
-        i, _, eb = min(same, key=lambda f: abs(f[2] - ea))
-        used.add(i)
-        names.append(name)
-        pairs.append((ea, eb))
-    off = {"q/p, lateral cyclic": (off_axis_ratio(lin_a, axis="roll", time=time),
-                                   off_axis_ratio(lin_b, axis="roll", time=time)),
-           "p/q, longitudinal cyclic": (off_axis_ratio(lin_a, axis="pitch", time=time),
-                                        off_axis_ratio(lin_b, axis="pitch", time=time))}
-    return LinearComparison(labels=tuple(labels), names=tuple(names), eigenvalues=np.array(pairs, dtype=complex),
-                            off_axis=off, time=float(time))
+    rows = sorted(pick(lin_a, max_frequency), key=lambda ne: abs(ne[1]))
+    table = np.full((len(rows), len(lins)), complex("nan"))
+    table[:, 0] = [e for _, e in rows]
+    for j, lin in enumerate(lins[1:], start=1):
+        pool, used = pick(lin, search_ratio * max_frequency), set()
+        for k, (name, e) in enumerate(rows):
+            free = [(i, n, ev) for i, (n, ev) in enumerate(pool) if i not in used]
+            same = [f for f in free if f[1] == name] or free
+            if same:
+                i, _, ev = min(same, key=lambda f: abs(f[2] - e))
+                used.add(i)
+                table[k, j] = ev
+    off = {"q/p, lateral cyclic": tuple(off_axis_ratio(lin, axis="roll", time=time) for lin in lins),
+           "p/q, longitudinal cyclic": tuple(off_axis_ratio(lin, axis="pitch", time=time) for lin in lins)}
+    return LinearComparison(labels=labels, names=tuple(n for n, _ in rows), eigenvalues=table, off_axis=off,
+                            time=float(time))
