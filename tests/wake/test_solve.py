@@ -42,8 +42,9 @@ def ff_model(uh60a_aircraft):
     for the forward-flight wake tests. With it, the trims need a little more collective
     and the relaxation with the 0.4 c numerical core stalls at RMS(Δr)/R 4–6e-4 (μ = 0.2
     on the 15° grid, μ = 0.1 on the 10° grid; tolerance 1e-4): a limit of the
-    relaxation scheme, not of the trim. The measurements in this module were taken
-    without the increment."""
+    relaxation scheme, not of the trim (Newton–Krylov finishes it:
+    `test_newton_krylov_finishes_the_wake_where_the_relaxation_stalls`). The
+    measurements in this module were taken without the increment."""
     rotor = dataclasses.replace(uh60a_aircraft.main_rotor, profile_drag_increment=0.0)
     return Model(dataclasses.replace(uh60a_aircraft, main_rotor=rotor))
 
@@ -246,6 +247,30 @@ def test_forward_flight_circulation_loop(ff_model, ff_trim, mu):
 #: about 1 R aft of the hub at mu = 0.1), and the far wake, convected with the mean
 #: velocity of that last free node, carries it.
 FF_LOOP_10 = dict(FF_LOOP, dpsi=math.radians(10.0), turns=4, far_turns=3, initial_core_radius=0.6 * CHORD)
+
+
+def test_newton_krylov_finishes_the_wake_where_the_relaxation_stalls(uh60a_model, uh60a_trims):
+    """The UH-60A with GenHel's profile-drag increment at 80 kt (μ = 0.186), `FF_LOOP`:
+    the relaxation alone stalls in its first circulation pass (RMS(Δr)/R 4.8e-4 rising
+    to 5.8e-4 over its last five of 500 iterations), which is why the other
+    forward-flight tests use `ff_model`. Relaxed only to 2e-3 and finished by
+    Newton–Krylov on the periodic wake equations (``newton=True``,
+    `helidyn.wake.periodic`: geometry, circulation and near-wake inflow together to
+    |F|∞ < 1e-9), the same wake converges (measured 5.9 s, 155 relaxation iterations,
+    λ0 0.0146, C_T 0.00546). Asked: the stall, then the same physical checks as
+    `test_forward_flight_circulation_loop`."""
+    from helidyn.wake.relaxation import WakeConvergenceError
+
+    tr = uh60a_trims[80]
+    with pytest.raises(WakeConvergenceError, match="did not converge"):
+        solve_wake(uh60a_model, tr, **FF_LOOP)
+    sol = solve_wake(uh60a_model, tr, **FF_LOOP | dict(wake_tolerance=2e-3, newton=True))
+    assert sol.circulation_history[-1] == 0.0  # the Newton finish
+    lam_pp, ct_trim = _trim_inflow_and_thrust(uh60a_model, tr, sol.psi)
+    lam0, _, lamc = sol.inflow_harmonics
+    assert lamc / lam0 > 0.0
+    assert abs(lam0 / lam_pp - 1.0) < 0.15
+    assert abs(sol.thrust_coefficient / ct_trim - 1.0) < 0.1
 
 
 #: A grid-convergence study of the 15° tests above (same assertions, 10° grid): opt-in.

@@ -214,7 +214,12 @@ def solve_wake(
         near-wake inflow together, the roll-up's peak elements held) are solved to
         |F|∞ < `newton_tolerance`. It converges where the circulation loop alone
         cycles (the peak element alternating between passes) and it gives the
-        tight solution the wake's sensitivities need.
+        tight solution the wake's sensitivities need. It also finishes a geometry
+        the relaxation cannot: with a loose `wake_tolerance` (2e-3) the UH-60A at
+        80 kt on a 15° grid with a 0.4-chord core, where the relaxation alone stalls
+        at RMS(Δr)/R 5.8e-4, converges in about 6 s. With the physical core (0.1
+        chord) the relaxation stalls at 5e-3 to 1e-2 and the circulation loop
+        alternates (changes of 0.7 between passes) before Newton can start.
     newton_start, newton_tolerance : float
     progress : bool
         Show progress bars (tqdm).
