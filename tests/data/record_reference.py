@@ -268,7 +268,8 @@ def record_modes(cases):
         options = recorded_options(ref, case, aircraft, options)
         model = Model(aircraft_data(aircraft), **options)
         want = ref[f"{case}/ydot"]
-        err = np.abs(model.rhs(ref[f"{case}/y"], ref[f"{case}/u"], ref[f"{case}/psi"]) - want).max() / np.abs(want).max()
+        got = model.rhs(ref[f"{case}/y"], ref[f"{case}/u"], ref[f"{case}/psi"])
+        err = np.abs(got - want).max() / np.abs(want).max()
         if err > 1e-12:
             raise SystemExit(f"{case}: the model's outputs differ from the record by {err:.2e}; not adding its modes")
         for key, value in mode_record(model.rotor.modes).items():

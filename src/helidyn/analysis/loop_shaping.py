@@ -78,7 +78,8 @@ from ..linearize import LinearModel
 from .design import Design, _ss_data, close_loop, frequency_response, loop_margins, plant_matrices
 from .reduction import PILOT_INPUTS
 
-__all__ = ["CROSSOVER", "RHO", "REFERENCE_DAMPING", "design_loop_shaping", "reference_model", "ncf_controller", "ncf_margin", "observer_form", "align"]
+__all__ = ["CROSSOVER", "RHO", "REFERENCE_DAMPING", "design_loop_shaping", "reference_model", "two_dof_plant",
+           "ncf_controller", "ncf_margin", "observer_form", "align"]
 
 #: Desired crossover per attitude axis [rad/s] (see the module docstring for the reason).
 CROSSOVER = {"phi": 2.5, "theta": 2.0}
@@ -484,9 +485,9 @@ def _design_two_dof(lin, As, Bs, Cs, Z, gmin, wcs, rho, damping, gamma_factor, o
     ny = nref = Cs.shape[0]
     nu = Bs.shape[1]
     P = control.ss(A, B, C, D)
-    claimed, gamma_opt, _ = _sb10ad_verified(P, nref + ny, nu)
-    claimed = gamma_factor * gamma_opt
-    gamma, AK, BK, CK, DK = _sb10fd_suboptimal(P, nref + ny, nu, claimed)
+    _, gamma_opt, _ = _sb10ad_verified(P, nref + ny, nu)  # the optimum, as its closed loop achieves it
+    asked = gamma_factor * gamma_opt
+    gamma, AK, BK, CK, DK = _sb10fd_suboptimal(P, nref + ny, nu, asked)
     if order is not None:
         if not 1 <= order < AK.shape[0]:
             raise AnalysisError(f"order must be between 1 and {AK.shape[0] - 1}; got {order!r}")
@@ -517,7 +518,7 @@ def _design_two_dof(lin, As, Bs, Cs, Z, gmin, wcs, rho, damping, gamma_factor, o
         return -frequency_response(Kfb, w) @ frequency_response(G, w)
 
     weights = {"epsilon": b, "epsilon_max": 1.0 / gmin, "gamma_min": gmin, "gamma_two_dof": gamma,
-               "gamma_claimed": claimed, "gamma_two_dof_optimal": gamma_opt, "rho": rho, "reference_damping": damping,
+               "gamma_claimed": asked, "gamma_two_dof_optimal": gamma_opt, "rho": rho, "reference_damping": damping,
                "reference": dict(zip("ABCD", reference)), "prefilter": Wi, "degrees_of_freedom": 2,
                "crossover": dict(q["crossover"]), "integral_ratio": q["integral_ratio"],
                "rolloff_ratio": q["rolloff_ratio"],

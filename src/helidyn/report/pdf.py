@@ -18,9 +18,9 @@ function computes each analysis (`_analyse` calls them in turn) and one draws ea
 10. H∞ loop shaping (Glover–McFarlane) at each speed: singular values of the plant G,
     the shaped plant Gs = W2 G W1 and the loop Gs K∞, ε, the steps on the full model;
 11. the attitude designs compared at each speed (loop shaping with one and with two
-    degrees of freedom, H∞ mixed sensitivity, LQR): margins table, b_{P,K} against the ν-gap to the model with Keller's wake
-    curvature (`WAKE_CURVATURE`, one more trim and linearization per speed), slowest
-    roots, steps at the design speed;
+    degrees of freedom, H∞ mixed sensitivity, LQR): margins table, b_{P,K} against the
+    ν-gap to the model with Keller's wake curvature (`WAKE_CURVATURE`, one more trim
+    and linearization per speed), slowest roots, steps at the design speed;
 12. ADS-33E-PRF bandwidth and phase delay of the bare airframe;
 13. validation, in the Bo105's report only: its rigid-body eigenvalues against
     Padfield's Helisim (hover, 80 kt); in the UH-60A's only: trims against Sikorsky's
