@@ -184,7 +184,9 @@ def tables(rows):
     lines += ["", "Robustness to the inflow model: nu-gap between the 8-state (LQR: 9-state) models with dynamic",
               "inflow and with wake curvature, as each design's feedback sees them (scaled), beside its b_P,K;",
               "loop shaping also on its shaped plant, beside eps. Stable on the K_R model if gap < b (sufficient).",
-              "Slowest root on the reduced K_R model and on the full K_R model [1/s].", ""]
+              "Slowest root on the reduced K_R model and on the full K_R model [1/s]. GenHel's UH-60A holds",
+              "K_R = 1.5 only to 20 kt (0 from 40 kt, J-GenHel H60_constants.jl): above 20 kt the K_R model is a",
+              "sensitivity case, and at 80 and 120 kt it is itself open-loop unstable.", ""]
     hdr2 = f"{'kt':>4} {'design':<18} {'gap':>6} {'b_PK':>6} {'gap<b':>6} {'gap Gs':>7} {'eps':>6} {'red KR':>8} {'full KR':>8}"
     lines += [hdr2, "-" * len(hdr2)]
     for kt, name, r in rows:

@@ -641,6 +641,11 @@ def _handling(speeds_kt, lins) -> list:
 #: designs' robustness against (GenHel's low-speed value; studies/loop_shaping_uh60a.py).
 WAKE_CURVATURE = 1.5
 
+#: Airspeed [kt] up to which GenHel's UH-60A schedule holds K_R = 1.5 (then linear to 0
+#: at 40 kt and 0 beyond; J-GenHel H60_constants.jl @46deb43, KRsched/KRVsched): above
+#: it the report's wake-curvature model is a sensitivity case, not GenHel's aircraft.
+GENHEL_WAKE_CURVATURE_LIMIT_KT = 20.0
+
 #: The attitude designs of the loop-shaping page, in the order shown.
 _DESIGN_NAMES = ("loop shaping", "loop shaping 2-DOF", "H∞ mixed sensitivity", "LQR")
 
@@ -827,7 +832,10 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
     if inflow != "dynamic":
         note = f"no wake-curvature models: the report was run with {inflow} inflow"
     else:
+        beyond = [s for s in kr if s > GENHEL_WAKE_CURVATURE_LIMIT_KT]
         note = (f"wake-curvature models (K_R = {WAKE_CURVATURE:g}) at {', '.join(f'{s:g}' for s in kr) or 'no'} kt"
+                + (f" (above {GENHEL_WAKE_CURVATURE_LIMIT_KT:g} kt, at {', '.join(f'{s:g}' for s in beyond)} kt, a "
+                   "sensitivity case: GenHel's UH-60A schedule lowers K_R to 0 at 40 kt)" if beyond else "")
                 + (f"; failed: {'; '.join(failed)}" if failed else ""))
     kr_open_loop = {s: float(np.linalg.eigvals(lin.A).real.max()) for s, lin in kr.items()}
     return _LoopShaping(designs=designs, sigma=sigma, t=t, steps=steps, k_mid=k_mid, kr_speeds=tuple(kr), note=note,
