@@ -273,6 +273,34 @@ def test_newton_krylov_finishes_the_wake_where_the_relaxation_stalls(uh60a_model
     assert abs(sol.thrust_coefficient / ct_trim - 1.0) < 0.1
 
 
+#: The physical core: Vatistas n = 2 at 0.1 chord with Ramasamy–Leishman growth (the
+#: solver's default viscosity), one chord where the blade elements see the free
+#: vortices; the rest as `FF_LOOP`. Pseudo-transient continuation from the first pass.
+PHYSICAL_CORE = dict(FF_LOOP, initial_core_radius=0.1 * CHORD, max_iterations=300, newton=True,
+                     newton_method="continuation", newton_start=1.0)
+
+
+def test_physical_core_wake_converges_by_pseudo_transient_continuation(ff_model, ff_trim):
+    """μ = 0.1 (41 kt), 15°, 3 turns, `PHYSICAL_CORE`. The relaxation alone does not
+    converge (RMS 8e-3 to 1.4e-2 over the last five of 500 iterations of its first
+    pass); pseudo-transient continuation on the periodic wake equations after 300
+    relaxation iterations reaches |F|∞ < 1e-9 (12 s measured: λ0 0.0270, k_x 1.49,
+    C_T 0.00549; with the 0.4-chord core of `FF_LOOP`, λ0 0.0264, k_x 1.50). Asked: the same
+    physical checks as `test_forward_flight_circulation_loop` (λ0 within 15 % of
+    Pitt–Peters', C_T within 10 % of the trim's, more inflow over the rear), and k_x
+    within 0.2 of the numerical-core wake's measured 1.50."""
+    tr = ff_trim(0.1)
+    sol = solve_wake(ff_model, tr, **PHYSICAL_CORE)
+    assert sol.circulation_history[-1] == 0.0  # finished by the continuation
+    lam_pp, ct_trim = _trim_inflow_and_thrust(ff_model, tr, sol.psi)
+    lam0, _, lamc = sol.inflow_harmonics
+    assert abs(lam0 / lam_pp - 1.0) < 0.15
+    assert abs(sol.thrust_coefficient / ct_trim - 1.0) < 0.1
+    assert abs(lamc / lam0 - 1.50) < 0.2
+    with pytest.raises(ValueError, match="newton_method"):
+        solve_wake(ff_model, tr, **PHYSICAL_CORE | dict(newton_method="quasi"))
+
+
 #: A grid-convergence study of the 15° tests above (same assertions, 10° grid): opt-in.
 @pytest.mark.slow
 @pytest.mark.parametrize("mu", [0.1, 0.2])

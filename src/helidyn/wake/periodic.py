@@ -184,20 +184,25 @@ class PeriodicWake:
 
         return LinearOperator((z.size, z.size), matvec=matvec, dtype=float)
 
-    def solve(self, *, tolerance: float = 1e-9, max_steps: int = 10, gmres_tolerance: float = 1e-3,
-              max_products: int = 400):
+    def solve(self, *, tolerance: float = 1e-9, max_steps: int | None = None, gmres_tolerance: float = 1e-3,
+              max_products: int = 400, method: str = "newton"):
         """Newton–Krylov: refine the unknowns in place until ‖F‖∞ < `tolerance`.
 
         Parameters
         ----------
         tolerance : float
             On the largest scaled residual (|Δr|/R of one pass, relative Γ change).
-        max_steps : int
-            Newton steps allowed.
+        max_steps : int, optional
+            Steps allowed (default 10 for "newton", 80 for "continuation").
         gmres_tolerance : float
             Relative residual of each step's linear solve (inexact Newton).
         max_products : int
             Jacobian–vector products allowed per step.
+        method : {"newton", "continuation"}
+            "newton": Newton steps with backtracking on ‖F‖, for a start near the
+            solution (a relaxed wake). "continuation": pseudo-transient continuation
+            (`_continuation`), which also converges from far away (a wake whose
+            relaxation stalls, e.g. with the physical core).
 
         Returns
         -------
@@ -209,6 +214,12 @@ class PeriodicWake:
         WakeNewtonError
             If the residual does not fall below `tolerance` in `max_steps`.
         """
+        if method not in ("newton", "continuation"):
+            raise ValueError(f"method must be 'newton' or 'continuation'; got {method!r}")
+        if method == "continuation":
+            return self._continuation(tolerance, 80 if max_steps is None else max_steps, gmres_tolerance,
+                                      max_products)
+        max_steps = 10 if max_steps is None else max_steps
         z = self.pack()
         f = self.residual(z)
         history = [float(np.max(np.abs(f)))]
@@ -227,6 +238,43 @@ class PeriodicWake:
         if not history[-1] < tolerance:
             raise WakeNewtonError(f"periodic wake: Newton–Krylov did not reach |F| < {tolerance:.1e} in {max_steps} "
                                   f"steps; |F| history {', '.join(f'{h:.1e}' for h in history)}")
+        self.geometry, self.circulation, self.near_wake_inflow = self.unpack(z)
+        self._cache = self._lu = None
+        return history
+
+    def _continuation(self, tolerance: float, max_steps: int, gmres_tolerance: float, max_products: int,
+                      dt: float = 0.5):
+        """Pseudo-transient continuation (Kelley & Keyes, SIAM J. Numer. Anal. 35(2),
+        1998) of dz/dτ = F(z): each step solves (I/Δτ − J) δz = F by GMRES; Δτ grows by
+        switched evolution relaxation (Mulder & van Leer 1985), Δτ ← Δτ ‖F_old‖/‖F_new‖,
+        so the steps go from relaxation-like (small Δτ: δz ≈ Δτ F) to Newton's (large
+        Δτ). A step that more than doubles ‖F‖ is refused and Δτ quartered.
+
+        Measured (UH-60A, 15° grid, 3 turns, 0.1-chord Vatistas core with
+        Ramasamy–Leishman growth, one-chord element core, from the first circulation
+        pass): converges to |F|∞ < 1e-9 at μ = 0.05, 0.1, 0.3, 0.35 in 4–14 s (36 steps
+        at μ = 0.1), where the relaxation stalls at RMS 5e-3 to 1e-2; at μ = 0.15 and
+        0.2 (blade–vortex passages) it stalls at |F| 0.07 and 0.2."""
+        z = self.pack()
+        f = self.residual(z)
+        history = [float(np.max(np.abs(f)))]
+        for _ in range(max_steps):
+            if history[-1] < tolerance:
+                break
+            jac = self._operator(z, f)
+            op = LinearOperator(jac.shape, matvec=lambda v, jac=jac, dt=dt: np.ravel(v) / dt - jac.matvec(v),
+                                dtype=float)
+            dz, _ = self._gmres(op, f, gmres_tolerance, max_products)
+            f_new = self.residual(z + dz)
+            if np.all(np.isfinite(f_new)) and np.linalg.norm(f_new) < 2.0 * np.linalg.norm(f):
+                dt = min(dt * np.linalg.norm(f) / max(np.linalg.norm(f_new), 1e-300), 1e8)
+                z, f = z + dz, f_new
+            else:
+                dt *= 0.25
+            history.append(float(np.max(np.abs(f))))
+        if not history[-1] < tolerance:
+            raise WakeNewtonError(f"periodic wake: pseudo-transient continuation did not reach |F| < {tolerance:.1e} "
+                                  f"in {max_steps} steps; |F| last five {', '.join(f'{h:.1e}' for h in history[-5:])}")
         self.geometry, self.circulation, self.near_wake_inflow = self.unpack(z)
         self._cache = self._lu = None
         return history

@@ -288,16 +288,21 @@ class RelaxationResult:
     rms_history : ndarray, shape (n_it,)
         RMS(Δr)/R of each iteration.
     iterations : int
+    converged : bool
+        False only for ``relax_wake(..., on_stall="return")`` when `max_iterations` ran
+        out first (the geometry is then the last iterate).
     """
 
     geometry: np.ndarray
     rms_history: np.ndarray
     iterations: int
+    converged: bool = True
 
 
 @renamed_keywords(tol="tolerance")
 def relax_wake(system: WakeSystem, initial: np.ndarray, *, relaxation: float = 0.5, tolerance: float = 1e-4,
-               max_iterations: int = 200, progress: bool = False, label: str = "wake") -> RelaxationResult:
+               max_iterations: int = 200, progress: bool = False, label: str = "wake",
+               on_stall: str = "raise") -> RelaxationResult:
     """Relax the tip-vortex geometry to the periodic solution (module notes).
 
     Parameters
@@ -312,15 +317,21 @@ def relax_wake(system: WakeSystem, initial: np.ndarray, *, relaxation: float = 0
     max_iterations : int
     progress : bool
         Show a tqdm bar over the iterations.
+    on_stall : {"raise", "return"}
+        When `max_iterations` run out above `tolerance`: raise, or return the last
+        iterate with ``converged=False`` (for a Newton–Krylov solve that follows).
 
     Raises
     ------
     WakeConvergenceError
-        If the RMS change does not fall below `tolerance` in `max_iterations`, or the
-        geometry stops being finite; the error carries the RMS history.
+        If the RMS change does not fall below `tolerance` in `max_iterations` (with
+        ``on_stall="raise"``), or the geometry stops being finite; the error carries
+        the RMS history.
     """
     if not 0.0 < relaxation <= 1.0:
         raise ValueError(f"relaxation must lie in (0, 1]; got {relaxation}")
+    if on_stall not in ("raise", "return"):
+        raise ValueError(f"on_stall must be 'raise' or 'return'; got {on_stall!r}")
     R = system.radius
     geom = np.array(initial, dtype=float)
     geom[:, :, 0] = system.release
@@ -349,6 +360,9 @@ def relax_wake(system: WakeSystem, initial: np.ndarray, *, relaxation: float = 0
     finally:
         if bar is not None:
             bar.close()
+    if on_stall == "return":
+        return RelaxationResult(geometry=geom, rms_history=np.array(history), iterations=max_iterations,
+                                converged=False)
     raise WakeConvergenceError(
         f"free-wake relaxation did not converge in {max_iterations} iterations: RMS(dr)/R = {history[-1]:.3e} "
         f"(tolerance {tolerance:.1e}); last five: {', '.join(f'{h:.2e}' for h in history[-5:])}",

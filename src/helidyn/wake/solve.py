@@ -121,6 +121,7 @@ def solve_wake(
     newton: bool = False,
     newton_start: float = 0.05,
     newton_tolerance: float = 1e-9,
+    newton_method: str = "newton",
     progress: bool = True,
 ) -> WakeSolution:
     """Free-vortex wake of a trimmed rotor and the inflow it induces.
@@ -221,6 +222,14 @@ def solve_wake(
         chord) the relaxation stalls at 5e-3 to 1e-2 and the circulation loop
         alternates (changes of 0.7 between passes) before Newton can start.
     newton_start, newton_tolerance : float
+    newton_method : {"newton", "continuation"}
+        How the periodic equations are solved (`PeriodicWake.solve`). "continuation"
+        (pseudo-transient continuation) converges from far away: with it a pass whose
+        relaxation stalls hands its last geometry on instead of failing, and with
+        ``newton_start=1.0`` it starts after the first pass. That converges the
+        physical core (0.1 chord, Vatistas n = 2, Ramasamy–Leishman growth) on the
+        UH-60A at μ = 0.05, 0.1, 0.3 and 0.35 on the 15° grid, where the relaxation
+        alone stalls at RMS 5e-3 to 1e-2; not yet at μ = 0.15 and 0.2.
     progress : bool
         Show progress bars (tqdm).
 
@@ -241,6 +250,9 @@ def solve_wake(
                      extension_turns=extension_turns, relaxation=relaxation, max_iterations=max_iterations,
                      circulation_tolerance=circulation_tolerance, circulation_relaxation=circulation_relaxation,
                      max_circulation_iterations=max_circulation_iterations)
+    if newton_method not in ("newton", "continuation"):
+        raise ValueError(f"newton_method must be 'newton' or 'continuation'; got {newton_method!r}")
+    continuation = bool(newton) and newton_method == "continuation"
     t0 = time.perf_counter()
     rm = model.rotor
     R, Om, nb = rm.radius, rm.omega, rm.n_blades
@@ -287,6 +299,7 @@ def solve_wake(
                    circulation_relaxation=circulation_relaxation, kernel=kernel,
                    element_core_radius=rce, inflow_harmonics=inflow_harmonics, peak_hysteresis=peak_hysteresis,
                    newton=newton, newton_start=newton_start, newton_tolerance=newton_tolerance,
+                   newton_method=newton_method,
                    rates=None if rates is None else tuple(float(r) for r in rates))
     bar = None
     if progress:
@@ -298,8 +311,8 @@ def solve_wake(
         for npass in range(1, max_circulation_iterations + 1):
             try:
                 res = relax_wake(system, geometry, relaxation=relaxation, tolerance=wake_tolerance,
-                                 max_iterations=max_iterations,
-                                 progress=progress, label=f"wake pass {npass}")
+                                 max_iterations=max_iterations, progress=progress, label=f"wake pass {npass}",
+                                 on_stall="return" if continuation else "raise")
             except WakeConvergenceError as err:
                 raise WakeConvergenceError(f"circulation pass {npass}: {err}", history + list(err.rms_history)) from None
             history += list(res.rms_history)
@@ -326,7 +339,7 @@ def solve_wake(
             if newton and change < newton_start:
                 periodic = PeriodicWake(problem, geometry, gamma_el, lam_mean, last_peak[0])
                 try:
-                    periodic.solve(tolerance=newton_tolerance)
+                    periodic.solve(tolerance=newton_tolerance, method=newton_method)
                 except WakeNewtonError as err:
                     raise WakeConvergenceError(f"circulation pass {npass}: {err}", history) from None
                 geometry, gamma_el = periodic.geometry, periodic.circulation
