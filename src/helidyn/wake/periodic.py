@@ -250,11 +250,13 @@ class PeriodicWake:
         so the steps go from relaxation-like (small Δτ: δz ≈ Δτ F) to Newton's (large
         Δτ). A step that more than doubles ‖F‖ is refused and Δτ quartered.
 
-        Measured (UH-60A, 15° grid, 3 turns, 0.1-chord Vatistas core with
-        Ramasamy–Leishman growth, one-chord element core, from the first circulation
-        pass): converges to |F|∞ < 1e-9 at μ = 0.05, 0.1, 0.3, 0.35 in 4–14 s (36 steps
-        at μ = 0.1), where the relaxation stalls at RMS 5e-3 to 1e-2; at μ = 0.15 and
-        0.2 (blade–vortex passages) it stalls at |F| 0.07 and 0.2."""
+        Measured (0.1-chord Vatistas core with Ramasamy–Leishman growth, one-chord
+        element core, from the first circulation pass; 3 turns of which one free):
+        converges to |F|∞ < 1e-9 on the UH-60A at μ = 0.05, 0.1, 0.3, 0.35 (15° grid,
+        5–14 s) and 0.3 (10° grid, 36 s), on the Bo105 at μ = 0.1 and 0.3 (15°), where
+        the relaxation stalls at RMS 5e-3 to 1e-2. It stalls at |F| 0.07–0.2 at μ = 0.15
+        and 0.2 (blade–vortex passages) and at μ = 0.1 on the 10° grid, and with two
+        free turns (0.04–0.45)."""
         z = self.pack()
         f = self.residual(z)
         history = [float(np.max(np.abs(f)))]

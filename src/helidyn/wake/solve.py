@@ -228,8 +228,10 @@ def solve_wake(
         relaxation stalls hands its last geometry on instead of failing, and with
         ``newton_start=1.0`` it starts after the first pass. That converges the
         physical core (0.1 chord, Vatistas n = 2, Ramasamy–Leishman growth) on the
-        UH-60A at μ = 0.05, 0.1, 0.3 and 0.35 on the 15° grid, where the relaxation
-        alone stalls at RMS 5e-3 to 1e-2; not yet at μ = 0.15 and 0.2.
+        UH-60A at μ = 0.05, 0.1, 0.3 and 0.35 on the 15° grid with one free turn,
+        where the relaxation alone stalls at RMS 5e-3 to 1e-2; not yet at μ = 0.15
+        and 0.2, on the 10° grid at μ = 0.1, or with two free turns
+        (`PeriodicWake._continuation` has the measurements).
     progress : bool
         Show progress bars (tqdm).
 
