@@ -235,9 +235,14 @@ class PeriodicWake:
                 f_new = self.residual(z + step * dz)
             z, f = z + step * dz, f_new
             history.append(float(np.max(np.abs(f))))
+        return self._finish(z, history, tolerance, f"Newton–Krylov did not reach |F| < {tolerance:.1e} in {max_steps} "
+                            f"steps; |F| history {', '.join(f'{h:.1e}' for h in history)}")
+
+    def _finish(self, z, history, tolerance: float, failure: str):
+        """Keep the unknowns z if the last residual is below `tolerance`, else raise
+        WakeNewtonError with `failure`; return the residual history."""
         if not history[-1] < tolerance:
-            raise WakeNewtonError(f"periodic wake: Newton–Krylov did not reach |F| < {tolerance:.1e} in {max_steps} "
-                                  f"steps; |F| history {', '.join(f'{h:.1e}' for h in history)}")
+            raise WakeNewtonError(f"periodic wake: {failure}")
         self.geometry, self.circulation, self.near_wake_inflow = self.unpack(z)
         self._cache = self._lu = None
         return history
@@ -274,12 +279,8 @@ class PeriodicWake:
             else:
                 dt *= 0.25
             history.append(float(np.max(np.abs(f))))
-        if not history[-1] < tolerance:
-            raise WakeNewtonError(f"periodic wake: pseudo-transient continuation did not reach |F| < {tolerance:.1e} "
-                                  f"in {max_steps} steps; |F| last five {', '.join(f'{h:.1e}' for h in history[-5:])}")
-        self.geometry, self.circulation, self.near_wake_inflow = self.unpack(z)
-        self._cache = self._lu = None
-        return history
+        return self._finish(z, history, tolerance, f"pseudo-transient continuation did not reach |F| < {tolerance:.1e} "
+                            f"in {max_steps} steps; |F| last five {', '.join(f'{h:.1e}' for h in history[-5:])}")
 
     @staticmethod
     def _gmres(operator, b, rtol, max_products):
