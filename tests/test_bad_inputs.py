@@ -267,6 +267,10 @@ CASES = {
         case(lambda c: helidyn.solve_wake(c.model, c.trim, turns=0), ValueError, r"turns", id="turns"),
         case(lambda c: helidyn.solve_wake(c.model, c.trim, wake_tolerance=math.nan), ValueError, r"wake_tolerance",
              id="wake_tolerance"),
+        case(lambda c: helidyn.solve_wake(c.model, c.trim, newton_method="quasi"), ValueError, r"newton_method",
+             id="newton_method"),
+        case(lambda c: helidyn.solve_wake(c.model, c.trim, newton_steps=0), ValueError, r"newton_steps",
+             id="newton_steps"),
     ],
     "trim_with_wake": [
         case(lambda c: helidyn.trim_with_wake(None, c.trim.condition), TypeError, r"model must be", id="model"),

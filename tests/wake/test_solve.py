@@ -297,8 +297,6 @@ def test_physical_core_wake_converges_by_pseudo_transient_continuation(ff_model,
     assert abs(lam0 / lam_pp - 1.0) < 0.15
     assert abs(sol.thrust_coefficient / ct_trim - 1.0) < 0.1
     assert abs(lamc / lam0 - 1.50) < 0.2
-    with pytest.raises(ValueError, match="newton_method"):
-        solve_wake(ff_model, tr, **PHYSICAL_CORE | dict(newton_method="quasi"))
 
 
 #: A grid-convergence study of the 15° tests above (same assertions, 10° grid): opt-in.

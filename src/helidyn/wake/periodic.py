@@ -260,8 +260,9 @@ class PeriodicWake:
         converges to |F|∞ < 1e-9 on the UH-60A at μ = 0.05, 0.1, 0.3, 0.35 (15° grid,
         5–14 s) and 0.3 (10° grid, 36 s), on the Bo105 at μ = 0.1 and 0.3 (15°), where
         the relaxation stalls at RMS 5e-3 to 1e-2. It stalls at |F| 0.07–0.2 at μ = 0.15
-        and 0.2 (blade–vortex passages) and at μ = 0.1 on the 10° grid, and with two
-        free turns (0.04–0.45)."""
+        and 0.2 (blade–vortex passages) and at μ = 0.1 on the 10° grid. With two free
+        turns (4 turns, 2 far) it converges at μ = 0.3 in 250 steps (28 s) and stalls
+        at |F| 0.08–0.38 at μ = 0.05 to 0.2."""
         z = self.pack()
         f = self.residual(z)
         history = [float(np.max(np.abs(f)))]

@@ -122,6 +122,7 @@ def solve_wake(
     newton_start: float = 0.05,
     newton_tolerance: float = 1e-9,
     newton_method: str = "newton",
+    newton_steps: int | None = None,
     progress: bool = True,
 ) -> WakeSolution:
     """Free-vortex wake of a trimmed rotor and the inflow it induces.
@@ -230,8 +231,11 @@ def solve_wake(
         physical core (0.1 chord, Vatistas n = 2, Ramasamy–Leishman growth) on the
         UH-60A at μ = 0.05, 0.1, 0.3 and 0.35 on the 15° grid with one free turn,
         where the relaxation alone stalls at RMS 5e-3 to 1e-2; not yet at μ = 0.15
-        and 0.2, on the 10° grid at μ = 0.1, or with two free turns
+        and 0.2, on the 10° grid at μ = 0.1, or with two free turns below μ = 0.3
         (`PeriodicWake._continuation` has the measurements).
+    newton_steps : int, optional
+        Steps allowed to the periodic solve (default: 10 for "newton", 80 for
+        "continuation"; two free turns at μ = 0.3 need about 250).
     progress : bool
         Show progress bars (tqdm).
 
@@ -254,6 +258,10 @@ def solve_wake(
                      max_circulation_iterations=max_circulation_iterations)
     if newton_method not in ("newton", "continuation"):
         raise ValueError(f"newton_method must be 'newton' or 'continuation'; got {newton_method!r}")
+    if newton_steps is not None:
+        from .._checks import count
+
+        count("newton_steps", newton_steps, 1)
     continuation = bool(newton) and newton_method == "continuation"
     t0 = time.perf_counter()
     rm = model.rotor
@@ -301,7 +309,7 @@ def solve_wake(
                    circulation_relaxation=circulation_relaxation, kernel=kernel,
                    element_core_radius=rce, inflow_harmonics=inflow_harmonics, peak_hysteresis=peak_hysteresis,
                    newton=newton, newton_start=newton_start, newton_tolerance=newton_tolerance,
-                   newton_method=newton_method,
+                   newton_method=newton_method, newton_steps=newton_steps,
                    rates=None if rates is None else tuple(float(r) for r in rates))
     bar = None
     if progress:
@@ -341,7 +349,7 @@ def solve_wake(
             if newton and change < newton_start:
                 periodic = PeriodicWake(problem, geometry, gamma_el, lam_mean, last_peak[0])
                 try:
-                    periodic.solve(tolerance=newton_tolerance, method=newton_method)
+                    periodic.solve(tolerance=newton_tolerance, method=newton_method, max_steps=newton_steps)
                 except WakeNewtonError as err:
                     raise WakeConvergenceError(f"circulation pass {npass}: {err}", history) from None
                 geometry, gamma_el = periodic.geometry, periodic.circulation
