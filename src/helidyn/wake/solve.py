@@ -221,7 +221,8 @@ def solve_wake(
         80 kt on a 15° grid with a 0.4-chord core, where the relaxation alone stalls
         at RMS(Δr)/R 5.8e-4, converges in about 6 s. With the physical core (0.1
         chord) the relaxation stalls at 5e-3 to 1e-2 and the circulation loop
-        alternates (changes of 0.7 between passes) before Newton can start.
+        alternates (changes of 0.7 between passes), and Newton from the first pass
+        diverges: use ``newton_method="continuation"``.
     newton_start, newton_tolerance : float
     newton_method : {"newton", "continuation"}
         How the periodic equations are solved (`PeriodicWake.solve`). "continuation"
