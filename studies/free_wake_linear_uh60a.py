@@ -41,7 +41,7 @@ from pathlib import Path
 
 import numpy as np
 
-from helidyn import FlightCondition, Model, identify_inflow, linearize, load_aircraft, modes, trim, trim_with_wake
+from helidyn import FlightCondition, Model, identify_inflow, linearize, load_aircraft, trim, trim_with_wake
 from helidyn.analysis.compare import compare_linear
 from helidyn.report.pdf import text_page, write_pdf
 from helidyn.units import KNOT

@@ -120,7 +120,6 @@ def _shaped_gap(d, red_b):
     Aa = A - B @ Ka
     W1 = w["W1"]
     n1 = W1["A"].shape[0]
-    Cy = w["cyclic_plant"]["C"]
     Ab = np.block([[Aa, B[:, cyc] @ W1["C"]], [np.zeros((n1, n)), W1["A"]]])
     Pb = (leak_integrators(Ab), s["B"], s["C"], s["D"])
     Pa = (leak_integrators(s["A"]), s["B"], s["C"], s["D"])

@@ -75,7 +75,7 @@ import numpy as np
 
 from ..errors import AnalysisError, SynthesisError
 from ..linearize import LinearModel
-from .design import Design, _ss_data, close_loop, frequency_response, loop_margins, plant_matrices
+from .design import Design, close_loop, frequency_response, loop_margins, plant_matrices
 from .reduction import PILOT_INPUTS
 
 __all__ = ["CROSSOVER", "RHO", "REFERENCE_DAMPING", "design_loop_shaping", "reference_model", "two_dof_plant",
@@ -377,51 +377,63 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
     Bs = np.vstack([np.zeros((n, 2)), B1])
     Cs = np.hstack([Cy, np.zeros((2, n1))])
     gmin, X, Z = ncf_margin(As, Bs, Cs)
-    gamma = gamma_factor * gmin
-    if degrees_of_freedom == 2:
-        return _design_two_dof(lin, As, Bs, Cs, Z, gmin, wcs, rho, reference_damping, gamma_factor, order,
-                               dict(A1=A1, B1=B1, C1=C1, W1out=W1out, K_in=K_in, S=S, meas=meas, tracked=tracked,
-                                    inputs=inputs, cyc=cyc, A=A, B=B, crossover=crossover, Wa=Wa, k=k, ku=ku,
-                                    integral_ratio=integral_ratio, rolloff_ratio=rolloff_ratio, Aa=Aa, Ba=Ba,
-                                    Cy=Cy))
-    AK, BK, CK, DK = ncf_controller(As, Bs, Cs, gamma, X, Z)
-    full_order = AK.shape[0]
-    if order is not None:
-        if not 1 <= order < full_order:
-            raise AnalysisError(f"order must be between 1 and {full_order - 1}; got {order!r}")
-        Kr = control.balred(control.ss(AK, BK, CK, DK), order, method="matchdc")
-        AK, BK, CK, DK = (np.asarray(x, float) for x in (Kr.A, Kr.B, Kr.C, Kr.D))
+    if degrees_of_freedom == 1:
+        AK, BK, CK, DK = ncf_controller(As, Bs, Cs, gamma_factor * gmin, X, Z)
+        full_order = AK.shape[0]
+        AK, BK, CK, DK = _reduced((AK, BK, CK, DK), order)
+        # v = K∞ y_att − K∞(0) r: the command enters after K∞'s dynamics (module notes, step 4)
+        K0 = DK - CK @ np.linalg.solve(AK, BK)
+        command = (np.zeros((AK.shape[0], len(tracked))), -K0)
+        extra = {"gamma_factor": gamma_factor}
+    else:
+        (AK, BK, CK, DK), command, full_order, extra = _two_dof_controller(As, Bs, Cs, Z, wcs, rho, reference_damping,
+                                                                           gamma_factor, order)
     from .robustness import stability_margin
 
     b = stability_margin((As, Bs, Cs, np.zeros((2, 2))), (AK, BK, CK, DK))
     if b <= 0:
         raise SynthesisError(f"the loop-shaping controller (order {AK.shape[0]}) does not stabilise the shaped plant "
-                             f"of {lin.aircraft or 'the model'}; raise order or gamma_factor")
-    K0 = DK - CK @ np.linalg.solve(AK, BK)
-    controller = _controller(AK, BK, CK, DK, K0, A1, B1, C1, W1out, K_in, S, meas, tracked, inputs, cyc)
+                             f"of {lin.aircraft or 'the model'}; raise order or gamma_factor"
+                             + (" or lower rho" if degrees_of_freedom == 2 else ""))
+    controller = _controller(AK, command[0], BK, CK, command[1], DK, A1, B1, C1, W1out, K_in, S, meas, tracked, inputs,
+                             cyc)
     cl = close_loop(lin, controller, inputs)
     poles = np.asarray(cl.poles())
     if not np.all(poles.real < 0):
         raise SynthesisError(f"loop-shaping design of {lin.aircraft or 'the model'} gives an unstable closed loop "
-                             f"(largest real part {poles.real.max():.3g} 1/s); change the crossovers")
+                             f"(largest real part {poles.real.max():.3g} 1/s); change the crossovers"
+                             + (" or rho" if degrees_of_freedom == 2 else ""))
     Kfb = _feedback_part(controller, len(tracked))
     G = control.ss(A, B, np.eye(n)[[S.index(s) for s in meas]], 0)
 
     def loop(w):  # u = K y (positive): L = −K G at the plant input
         return -frequency_response(Kfb, w) @ frequency_response(G, w)
 
-    W2 = np.eye(2)
-    weights = {"epsilon": b, "epsilon_max": 1.0 / gmin, "gamma_min": gmin, "gamma_factor": gamma_factor,
+    weights = {"epsilon": b, "epsilon_max": 1.0 / gmin, "gamma_min": gmin, "degrees_of_freedom": degrees_of_freedom,
                "crossover": dict(crossover), "integral_ratio": integral_ratio, "rolloff_ratio": rolloff_ratio,
                "W1": {"A": A1, "B": B1, "C": W1out @ C1, "D": np.zeros((2, 2))}, "W_align": Wa, "W1_gains": k,
-               "W2": W2, "K_inf": {"A": AK, "B": BK, "C": CK, "D": DK}, "K_inf_full_order": full_order,
+               "W2": np.eye(2), "K_inf": {"A": AK, "B": BK, "C": CK, "D": DK}, "K_inf_full_order": full_order,
                "inner_gains": K_in, "speed_gain": ku, "shaped": {"A": As, "B": Bs, "C": Cs, "D": np.zeros((2, 2))},
                "cyclic_plant": {"A": Aa, "B": Ba, "C": Cy, "D": np.zeros((2, 2))},
-               "rule": "fixed desired crossover per axis; W1 aligned and scaled on each speed's plant"}
+               "rule": "fixed desired crossover per axis; W1 aligned and scaled on each speed's plant"} | extra
     return Design(kind="loop-shaping", controller=controller, closed_loop=cl, closed_loop_eigenvalues=poles,
-                  margins=loop_margins(loop, inputs), gamma=1.0 / b, gamma_output_feedback=math.nan,
-                  K=np.zeros((m, 0)), feedback_states=tuple(meas), tracked=tracked, inputs=inputs,
-                  weights=weights, plant=lin)
+                  margins=loop_margins(loop, inputs), gamma=extra.get("gamma_two_dof", 1.0 / b),
+                  gamma_output_feedback=math.nan, K=np.zeros((m, 0)), feedback_states=tuple(meas), tracked=tracked,
+                  inputs=inputs, weights=weights, plant=lin)
+
+
+def _reduced(K, order):
+    """The controller (A, B, C, D) reduced to `order` states by balanced truncation with
+    its DC gain matched (python-control `balred`), or as it is for None."""
+    import control
+
+    AK, BK, CK, DK = K
+    if order is None:
+        return K
+    if not 1 <= order < AK.shape[0]:
+        raise AnalysisError(f"order must be between 1 and {AK.shape[0] - 1}; got {order!r}")
+    Kr = control.balred(control.ss(AK, BK, CK, DK), order, method="matchdc")
+    return tuple(np.asarray(x, float) for x in (Kr.A, Kr.B, Kr.C, Kr.D))
 
 
 def reference_model(crossovers, damping: float = REFERENCE_DAMPING):
@@ -470,15 +482,25 @@ def two_dof_plant(As, Bs, Cs, Z, rho: float, reference):
     return A, B, C, D
 
 
-def _design_two_dof(lin, As, Bs, Cs, Z, gmin, wcs, rho, damping, gamma_factor, order, parts) -> Design:
-    """`design_loop_shaping(..., degrees_of_freedom=2)`: the optimal γ of the 2-DOF
-    problem by SLICOT SB10AD, the controller at `gamma_factor` times it by SB10FD (its γ
-    checked on the closed loop; `helidyn.analysis.hinf`), the prefilter W_i that makes
-    the DC gain from command to attitude I, and the Design."""
+def _two_dof_controller(As, Bs, Cs, Z, wcs, rho, damping, gamma_factor, order):
+    """The 2-DOF controller of `design_loop_shaping(..., degrees_of_freedom=2)`: the
+    optimal γ of the problem by SLICOT SB10AD, the controller at `gamma_factor` times it
+    by SB10FD (its γ checked on the closed loop; `helidyn.analysis.hinf`), optionally
+    reduced, and the prefilter W_i that makes the DC gain from command to attitude I.
+
+    Returns
+    -------
+    feedback : tuple of ndarray
+        (A_K, B_K2, C_K, D_K2): the part on the shaped plant's outputs.
+    command : tuple of ndarray
+        (B_K1 ρ W_i, D_K1 ρ W_i): the part on the command.
+    full_order : int
+    weights : dict
+        The 2-DOF entries of `Design.weights`.
+    """
     import control
 
     from .hinf import _sb10ad_verified, _sb10fd_suboptimal
-    from .robustness import stability_margin
 
     reference = reference_model(wcs, damping)
     A, B, C, D = two_dof_plant(As, Bs, Cs, Z, rho, reference)
@@ -487,58 +509,28 @@ def _design_two_dof(lin, As, Bs, Cs, Z, gmin, wcs, rho, damping, gamma_factor, o
     P = control.ss(A, B, C, D)
     _, gamma_opt, _ = _sb10ad_verified(P, nref + ny, nu)  # the optimum, as its closed loop achieves it
     asked = gamma_factor * gamma_opt
-    gamma, AK, BK, CK, DK = _sb10fd_suboptimal(P, nref + ny, nu, asked)
-    if order is not None:
-        if not 1 <= order < AK.shape[0]:
-            raise AnalysisError(f"order must be between 1 and {AK.shape[0] - 1}; got {order!r}")
-        Kr = control.balred(control.ss(AK, BK, CK, DK), order, method="matchdc")
-        AK, BK, CK, DK = (np.asarray(x, float) for x in (Kr.A, Kr.B, Kr.C, Kr.D))
+    gamma, *K = _sb10fd_suboptimal(P, nref + ny, nu, asked)
+    full_order = K[0].shape[0]
+    AK, BK, CK, DK = _reduced(tuple(K), order)
     K0 = DK - CK @ np.linalg.solve(AK, BK)  # DC gains [K1(0), K2(0)]
     # W1 integrates: in steady state u_s = 0, so y = −K2(0)⁻¹ K1(0) ρ W_i r; W_i makes it r
     Wi = np.linalg.inv(-np.linalg.solve(K0[:, nref:], K0[:, :nref]) * rho)
-    BKr = BK[:, :nref] @ (rho * Wi)
-    DKr = DK[:, :nref] @ (rho * Wi)
-    b = stability_margin((As, Bs, Cs, np.zeros((ny, nu))), (AK, BK[:, nref:], CK, DK[:, nref:]))
-    if b <= 0:
-        raise SynthesisError(f"the 2-DOF loop-shaping controller does not stabilise the shaped plant of "
-                             f"{lin.aircraft or 'the model'}; lower rho or raise order")
-    q = parts
-    controller = _controller_from_parts(AK, BKr, BK[:, nref:], CK, DKr, DK[:, nref:], q["A1"], q["B1"], q["C1"],
-                                        q["W1out"], q["K_in"], q["S"], q["meas"], q["tracked"], q["inputs"], q["cyc"])
-    cl = close_loop(lin, controller, q["inputs"])
-    poles = np.asarray(cl.poles())
-    if not np.all(poles.real < 0):
-        raise SynthesisError(f"2-DOF loop-shaping design of {lin.aircraft or 'the model'} gives an unstable closed "
-                             f"loop (largest real part {poles.real.max():.3g} 1/s); change rho or the crossovers")
-    Kfb = _feedback_part(controller, len(q["tracked"]))
-    n = q["A"].shape[0]
-    G = control.ss(q["A"], q["B"], np.eye(n)[[q["S"].index(s) for s in q["meas"]]], 0)
-
-    def loop(w):  # u = K y (positive): L = −K G at the plant input
-        return -frequency_response(Kfb, w) @ frequency_response(G, w)
-
-    weights = {"epsilon": b, "epsilon_max": 1.0 / gmin, "gamma_min": gmin, "gamma_two_dof": gamma,
-               "gamma_claimed": asked, "gamma_two_dof_optimal": gamma_opt, "rho": rho, "reference_damping": damping,
-               "reference": dict(zip("ABCD", reference)), "prefilter": Wi, "degrees_of_freedom": 2,
-               "crossover": dict(q["crossover"]), "integral_ratio": q["integral_ratio"],
-               "rolloff_ratio": q["rolloff_ratio"],
-               "W1": {"A": q["A1"], "B": q["B1"], "C": q["W1out"] @ q["C1"], "D": np.zeros((2, 2))},
-               "W_align": q["Wa"], "W1_gains": q["k"], "W2": np.eye(2), "K_inf": {"A": AK, "B": BK, "C": CK, "D": DK},
-               "K_inf_full_order": A.shape[0], "inner_gains": q["K_in"], "speed_gain": q["ku"],
-               "shaped": {"A": As, "B": Bs, "C": Cs, "D": np.zeros((2, 2))},
-               "cyclic_plant": {"A": q["Aa"], "B": q["Ba"], "C": q["Cy"], "D": np.zeros((2, 2))},
+    weights = {"gamma_two_dof": gamma, "gamma_claimed": asked, "gamma_two_dof_optimal": gamma_opt,
+               "gamma_factor": gamma_factor, "rho": rho, "reference_damping": damping,
+               "reference": dict(zip("ABCD", reference)), "prefilter": Wi,
+               "K_command": {"B": BK[:, :nref] @ (rho * Wi), "D": DK[:, :nref] @ (rho * Wi)},
                "rule": "fixed desired crossover per axis; W1 aligned and scaled on each speed's plant; "
                        "reference model at the crossovers"}
-    return Design(kind="loop-shaping", controller=controller, closed_loop=cl, closed_loop_eigenvalues=poles,
-                  margins=loop_margins(loop, q["inputs"]), gamma=gamma, gamma_output_feedback=math.nan,
-                  K=np.zeros((q["B"].shape[1], 0)), feedback_states=tuple(q["meas"]), tracked=q["tracked"],
-                  inputs=q["inputs"], weights=weights, plant=lin)
+    feedback = (AK, BK[:, nref:], CK, DK[:, nref:])
+    return feedback, (weights["K_command"]["B"], weights["K_command"]["D"]), full_order, weights
 
 
-def _controller_from_parts(AK, BKr, BKy, CK, DKr, DKy, A1, B1, C1, W1out, K_in, states, meas, tracked, inputs, cyc):
+def _controller(AK, BKr, BKy, CK, DKr, DKy, A1, B1, C1, W1out, K_in, states, meas, tracked, inputs, cyc):
     """The whole controller from its command part (BKr, DKr) and its feedback part on the
     attitudes (BKy, DKy): inputs [<tracked>_cmd; measured states], outputs `inputs`,
-    states [K; W1]: v = CK xk + DKr r + DKy y_att, u_cyc = W1 v, u += −K_in y."""
+    states [K; W1]: ẋk = AK xk + BKr r + BKy y_att, v = CK xk + DKr r + DKy y_att,
+    u_cyc = W1 v, u += −K_in y (inner loops). One degree of freedom: BKr = 0,
+    DKr = −K∞(0)."""
     import control
 
     nk, n1, m = AK.shape[0], A1.shape[0], len(inputs)
@@ -552,28 +544,6 @@ def _controller_from_parts(AK, BKr, BKy, CK, DKr, DKy, A1, B1, C1, W1out, K_in, 
     return control.ss(A, np.hstack([Br, Bm]), C, np.hstack([np.zeros((m, len(tracked))), Dm]),
                       inputs=[f"{s}_cmd" for s in tracked] + meas, outputs=list(inputs),
                       states=[f"kinf{i}" for i in range(nk)] + [f"w1_{i}" for i in range(n1)])
-
-
-def _controller(AK, BK, CK, DK, K0, A1, B1, C1, W1out, K_in, states, meas, tracked, inputs, cyc):
-    """The whole controller: inputs [<tracked>_cmd; measured states], outputs `inputs`,
-    states [K∞; W1]: v = K∞ y_att − K∞(0) r, u_cyc = W1 v, u += −K_in y (inner loops)."""
-    import control
-
-    nk, n1, m = AK.shape[0], A1.shape[0], len(inputs)
-    im = [meas.index(s) for s in tracked]
-    Sel = np.eye(len(meas))[im]  # y_att = Sel y
-    nr = len(tracked)
-    # v = CK xk + DK Sel y − K0 r
-    A = np.block([[AK, np.zeros((nk, n1))], [B1 @ CK, A1]])
-    Bm = np.vstack([BK @ Sel, B1 @ DK @ Sel])
-    Br = np.vstack([np.zeros((nk, nr)), -B1 @ K0])
-    Ccyc = np.hstack([np.zeros((2, nk)), W1out @ C1])
-    C = np.zeros((m, nk + n1))
-    C[cyc] = Ccyc
-    Dm = -K_in[:, [states.index(s) for s in meas]]
-    Dr = np.zeros((m, nr))
-    return control.ss(A, np.hstack([Br, Bm]), C, np.hstack([Dr, Dm]), inputs=[f"{s}_cmd" for s in tracked] + meas,
-                      outputs=list(inputs), states=[f"kinf{i}" for i in range(nk)] + [f"w1_{i}" for i in range(n1)])
 
 
 def _feedback_part(controller, n_cmd: int):
