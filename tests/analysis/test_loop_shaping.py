@@ -249,3 +249,90 @@ def test_two_dof_loop_shaping_rejects_bad_arguments(uh60a_lin):
         design_loop_shaping(red, degrees_of_freedom=3)
     with pytest.raises(AnalysisError, match="rho"):
         design_loop_shaping(red, degrees_of_freedom=2, rho=0.0)
+
+
+@pytest.fixture(scope="module")
+def designs_model_following(uh60a_lin):
+    from helidyn import reduce
+    from helidyn.analysis.loop_shaping import design_loop_shaping
+
+    return {kt: design_loop_shaping(reduce(lin), model_following=True) for kt, lin in uh60a_lin.items()}
+
+
+def test_feedforward_makes_a_decoupled_design_model_follow_the_reference_exactly(uh60a_lin):
+    """The inversion of module notes step 6 on a design model whose (w, v, p, q, φ, θ)
+    block is closed under the cyclic (u and r cut out of it, the kinematics exact): the
+    feedforward alone, open loop, must put φ and θ on the reference model's response to
+    round-off, and keep u and r at zero."""
+    import control
+
+    from helidyn import reduce
+    from helidyn.analysis.design import plant_matrices
+    from helidyn.analysis.loop_shaping import CROSSOVER, feedforward, reference_model
+
+    red = reduce(uh60a_lin[80])
+    A, B = plant_matrices(red, ("theta_1c", "theta_1s"))
+    S = list(red.states)
+    i = S.index
+    block = [i(s) for s in ("w", "v", "p", "q", "phi", "theta")]
+    for j in (i("u"), i("r")):
+        A[block, j] = 0.0
+        A[j, :], B[j, :] = 0.0, 0.0
+    A[i("phi")], A[i("theta")] = np.eye(len(S))[i("p")], np.eye(len(S))[i("q")]
+    ref = reference_model([CROSSOVER["phi"], CROSSOVER["theta"]])
+    AF, BF, CF, DF = feedforward(A, B, S, ref)
+    n, nf = len(S), AF.shape[0]
+    # feedforward into the plant, open loop: outputs [φ − φ_r, θ − θ_r, u, r, φ_r, θ_r]
+    Cx = np.eye(n)[[i("phi"), i("theta"), i("u"), i("r")]]
+    series = control.ss(np.block([[AF, np.zeros((nf, n))], [B @ CF[:2], A]]), np.vstack([BF, B @ DF[:2]]),
+                        np.block([[np.vstack([-CF[2:], np.zeros((2, nf))]), Cx], [CF[2:], np.zeros((2, n))]]), 0)
+    t = np.linspace(0.0, 8.0, 801)
+    for k in range(2):
+        y = control.forced_response(series, T=t, U=np.outer(np.eye(2)[k], np.full(t.size, 0.02))).outputs
+        assert np.max(np.abs(y[:4])) < 1e-12 * 0.02 * 1e3
+        assert y[4 + k, -1] / 0.02 == pytest.approx(1.0, abs=1e-3)
+        assert np.max(np.abs(y[4 + k])) > 0.019  # the reference itself moved
+
+
+def test_model_following_loop_shaping_is_decoupled_in_hover_and_at_80_kt(designs_model_following, uh60a_lin):
+    """The issue's decoupling goal (off-axis below 10 % of on-axis at 1 s) on the full
+    61-state model, in hover (where the DC-prefiltered 2-DOF design reaches 1.1) and at
+    80 kt; exact tracking; the feedback the same as the 1-DOF design's (same ε)."""
+    from helidyn import reduce
+    from helidyn.analysis.design_metrics import design_metrics
+    from helidyn.analysis.loop_shaping import design_loop_shaping
+
+    for kt, d in designs_model_following.items():
+        m = design_metrics(d, uh60a_lin[kt])
+        assert m.off_axis_1s < 0.10, kt
+        assert m.on_axis_1s > 0.6, kt
+        assert m.steady_state_error < 1e-6, kt
+        assert m.slowest_root < 0.0, kt
+        assert np.all(d.weights["feedforward_zero_dynamics"].real < 0.0)
+        one_dof = design_loop_shaping(reduce(uh60a_lin[kt]))
+        assert d.weights["epsilon"] == pytest.approx(one_dof.weights["epsilon"], rel=1e-9)
+
+
+def test_model_following_loop_shaping_on_the_nonlinear_model_in_hover(designs_model_following, uh60a_lin,
+                                                                       uh60a_trims):
+    """0.02 rad steps around the nonlinear model in hover (1 s): off-axis below 10 % of
+    on-axis, and nonlinear within 2 % of linear."""
+    from helidyn import simulate_closed_loop
+
+    for on, off in (("phi", "theta"), ("theta", "phi")):
+        r = simulate_closed_loop(designs_model_following[0], uh60a_trims[0], uh60a_lin[0], {on: 0.02}, t_end=1.0)
+        j, k = r.outputs.index(on), r.outputs.index(off)
+        assert 0.5 < r.nonlinear[-1, j] / 0.02 < 1.0
+        assert abs(r.nonlinear[-1, k]) < 0.10 * abs(r.nonlinear[-1, j])
+        assert r.difference(on) < 0.02
+
+
+def test_model_following_rejects_bad_arguments(uh60a_lin):
+    from helidyn import reduce
+    from helidyn.analysis.loop_shaping import design_loop_shaping
+
+    red = reduce(uh60a_lin[80])
+    with pytest.raises(AnalysisError, match="model_following needs degrees_of_freedom=1"):
+        design_loop_shaping(red, degrees_of_freedom=2, model_following=True)
+    with pytest.raises(AnalysisError, match="model_following must be"):
+        design_loop_shaping(red, model_following="yes")

@@ -65,6 +65,30 @@ damper on the pedal, heave damping and speed feedback on the collective):
    (H_s = −Z Cᵀ). A constant prefilter W_i = [−ρ K₂(0)⁻¹ K₁(0)]⁻¹ on the command makes
    the DC gain from command to attitude exactly I (W1 integrates, so u_s = 0 in steady
    state). ε is then b_{Gs,K₂}, the margin of the feedback part alone.
+6. *Explicit model following* (``model_following=True``, with one degree of freedom;
+   the architecture of the model-following helicopter control laws, e.g. Tischler et al.,
+   *Practical Methods for Aircraft and Rotorcraft Flight Control Design*, AIAA 2017,
+   ch. 10). The command drives the decoupled reference model T_ref of step 5
+   (ẋ_r = A_r x_r + B_r r; per axis the attitude and its rate); the feedback K∞ of step 3
+   acts on the error, v = K∞ W2 (y − y_ref), and a feedforward through the design
+   model's inverse puts the cyclic where the reference asks it. Along the reference the
+   design model's state is x = T x_r + E x_f: φ = φ_r, p = φ̇_r, θ = θ_r, q = θ̇_r, with
+   x_f = (w, v) (`FEEDFORWARD_STATES`), the velocities an attitude change drives within
+   a second, carried as the feedforward's own states, and the other states (u, r) left
+   to the feedback. With R the p and q rows and (A_a, B_c) the design model with its
+   inner loops closed and the cyclic,
+
+       u_ff = (R B_c)⁻¹ [R_r (A_r x_r + B_r r) − R A_a (T x_r + E x_f)],
+       ẋ_f = Eᵀ [A_a (T x_r + E x_f) + B_c u_ff],
+
+   i.e. the p and q equations of the design model solved for the cyclic that gives the
+   reference's angular accelerations (R_r: the rate rows of the reference). The
+   feedforward's own dynamics are the zero dynamics of (w, v) with the attitudes held
+   (stable at every speed of the UH-60A, −0.012 1/s in hover and faster above; the
+   design is refused where they are not). u (the speed drift at constant attitude,
+   whose zero is within 0.001 1/s of the origin in hover) is not carried. W1 integrates
+   the error, so y = y_ref = r in steady state: the DC gain is exactly I with no
+   prefilter, and ε is that of the feedback, as with one degree of freedom.
 """
 
 from __future__ import annotations
@@ -78,7 +102,7 @@ from ..linearize import LinearModel
 from .design import Design, close_loop, frequency_response, loop_margins, plant_matrices
 from .reduction import PILOT_INPUTS
 
-__all__ = ["CROSSOVER", "RHO", "REFERENCE_DAMPING", "design_loop_shaping", "reference_model", "two_dof_plant",
+__all__ = ["CROSSOVER", "RHO", "REFERENCE_DAMPING", "FEEDFORWARD_STATES", "design_loop_shaping", "feedforward", "reference_model", "two_dof_plant",
            "ncf_controller", "ncf_margin", "observer_form", "align"]
 
 #: Desired crossover per attitude axis [rad/s] (see the module docstring for the reason).
@@ -87,6 +111,10 @@ CROSSOVER = {"phi": 2.5, "theta": 2.0}
 #: The 2-DOF design's model-following weight ρ (Skogestad & Postlethwaite §9.4.4 suggest
 #: 1 to 3).
 RHO = 2.0
+
+#: Design-model states the model-following feedforward carries as its own (module
+#: notes, step 6): heave and side velocity.
+FEEDFORWARD_STATES = ("w", "v")
 
 #: Damping ratio of the 2-DOF reference model (second order per axis, ω_n at the axis's
 #: crossover: about 0.68 of a step reached at 1 s in pitch, 0.80 in roll).
@@ -279,7 +307,7 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
                         integral_ratio: float = 5.0, rolloff_ratio: float = 4.0, gamma_factor: float = 1.1,
                         order: int | None = None, yaw_bandwidth: float = 2.0, heave_bandwidth: float = 1.0,
                         speed_zero: float = -0.03, degrees_of_freedom: int = 1, rho: float = RHO,
-                        reference_damping: float = REFERENCE_DAMPING) -> Design:
+                        reference_damping: float = REFERENCE_DAMPING, model_following: bool = False) -> Design:
     """Glover–McFarlane H∞ loop-shaping attitude command / attitude hold.
 
     Parameters
@@ -316,8 +344,12 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
         The 2-DOF design's weight on model following against robust stabilisation (S&P
         §9.4.4: 1 to 3).
     reference_damping : float
-        Damping ratio ζ of the 2-DOF reference model, ω_n²/(s² + 2ζω_n s + ω_n²) per
-        axis with ω_n the axis's crossover.
+        Damping ratio ζ of the reference model (2-DOF and model following),
+        ω_n²/(s² + 2ζω_n s + ω_n²) per axis with ω_n the axis's crossover.
+    model_following : bool
+        With one degree of freedom: the command through the reference model and the
+        design model's inverse (`feedforward`), the feedback on the error from the
+        reference (module notes, step 6).
 
     Returns
     -------
@@ -326,7 +358,9 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
         reduction), ``feedback_states`` the states measured (φ, θ, r, w, u);
         ``weights`` holds "epsilon" (1/gamma), "epsilon_max", "gamma_min",
         "crossover", "W1" (system data), "W_align", "W2", "K_inf" (system data of the
-        controller K∞ used), "K_inf_full_order", "inner_gains", "speed_gain", "shaped".
+        controller K∞ used), "K_inf_full_order", "inner_gains", "speed_gain", "shaped";
+        with model following "feedforward" (system data of `feedforward`) and
+        "feedforward_zero_dynamics" (its eigenvalues of x_f [1/s]).
 
     Raises
     ------
@@ -347,6 +381,11 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
         raise AnalysisError(f"gamma_factor must exceed 1; got {gamma_factor!r}")
     if degrees_of_freedom not in (1, 2) or isinstance(degrees_of_freedom, bool):
         raise AnalysisError(f"degrees_of_freedom must be 1 or 2; got {degrees_of_freedom!r}")
+    if model_following not in (True, False):
+        raise AnalysisError(f"model_following must be True or False; got {model_following!r}")
+    if model_following and degrees_of_freedom != 1:
+        raise AnalysisError("model_following needs degrees_of_freedom=1 (it is itself the command's degree of "
+                            "freedom)")
     if not (rho > 0 and reference_damping > 0):
         raise AnalysisError(f"rho and reference_damping must be positive; got {rho!r}, {reference_damping!r}")
     if not (integral_ratio > 0 and rolloff_ratio > 0):
@@ -382,9 +421,18 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
         full_order = AK.shape[0]
         AK, BK, CK, DK = _reduced((AK, BK, CK, DK), order)
         # v = K∞ y_att − K∞(0) r: the command enters after K∞'s dynamics (module notes, step 4)
-        K0 = DK - CK @ np.linalg.solve(AK, BK)
-        command = (np.zeros((AK.shape[0], len(tracked))), -K0)
         extra = {"gamma_factor": gamma_factor}
+        if model_following:
+            ff = feedforward(Aa, Ba, S, reference_model(wcs, reference_damping))
+            command = (np.zeros((AK.shape[0], len(tracked))), np.zeros((2, len(tracked))), ff)
+            extra |= {"model_following": True, "reference_damping": reference_damping,
+                      "feedforward": dict(zip("ABCD", ff)),
+                      "feedforward_zero_dynamics": np.linalg.eigvals(ff[0][4:, 4:]),
+                      "rule": "fixed desired crossover per axis; W1 aligned and scaled on each speed's plant; "
+                              "reference model at the crossovers, followed through the design model's inverse"}
+        else:
+            K0 = DK - CK @ np.linalg.solve(AK, BK)
+            command = (np.zeros((AK.shape[0], len(tracked))), -K0)
     else:
         (AK, BK, CK, DK), command, full_order, extra = _two_dof_controller(As, Bs, Cs, Z, wcs, rho, reference_damping,
                                                                            gamma_factor, order)
@@ -396,7 +444,7 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
                              f"of {lin.aircraft or 'the model'}; raise order or gamma_factor"
                              + (" or lower rho" if degrees_of_freedom == 2 else ""))
     controller = _controller(AK, command[0], BK, CK, command[1], DK, A1, B1, C1, W1out, K_in, S, meas, tracked, inputs,
-                             cyc)
+                             cyc, *command[2:])
     cl = close_loop(lin, controller, inputs)
     poles = np.asarray(cl.poles())
     if not np.all(poles.real < 0):
@@ -525,25 +573,96 @@ def _two_dof_controller(As, Bs, Cs, Z, wcs, rho, damping, gamma_factor, order):
     return feedback, (weights["K_command"]["B"], weights["K_command"]["D"]), full_order, weights
 
 
-def _controller(AK, BKr, BKy, CK, DKr, DKy, A1, B1, C1, W1out, K_in, states, meas, tracked, inputs, cyc):
+def _controller(AK, BKr, BKy, CK, DKr, DKy, A1, B1, C1, W1out, K_in, states, meas, tracked, inputs, cyc,
+                feedforward=None):
     """The whole controller from its command part (BKr, DKr) and its feedback part on the
     attitudes (BKy, DKy): inputs [<tracked>_cmd; measured states], outputs `inputs`,
-    states [K; W1]: ẋk = AK xk + BKr r + BKy y_att, v = CK xk + DKr r + DKy y_att,
-    u_cyc = W1 v, u += −K_in y (inner loops). One degree of freedom: BKr = 0,
-    DKr = −K∞(0)."""
+    states [F; K; W1]: ẋk = AK xk + BKr r + BKy e, v = CK xk + DKr r + DKy e,
+    u_cyc = W1 v + u_ff, u += −K_in y (inner loops), with e = y_att − y_ref and
+    (u_ff, y_ref) the outputs of `feedforward` (A_F, B_F, C_F, D_F) driven by r. One
+    degree of freedom: BKr = 0, DKr = −K∞(0), no feedforward (e = y_att); model
+    following: BKr = DKr = 0."""
     import control
 
-    nk, n1, m = AK.shape[0], A1.shape[0], len(inputs)
+    nk, n1, m, nr = AK.shape[0], A1.shape[0], len(inputs), len(tracked)
+    AF, BF, CF, DF = feedforward if feedforward is not None else (np.zeros((0, 0)), np.zeros((0, nr)),
+                                                                  np.zeros((2 * nr, 0)), np.zeros((2 * nr, nr)))
+    nf = AF.shape[0]
+    CuF, DuF, CyF = CF[:nr], DF[:nr], CF[nr:]  # u_ff = CuF xF + DuF r, y_ref = CyF xF
     Sel = np.eye(len(meas))[[meas.index(s) for s in tracked]]  # y_att = Sel y
-    A = np.block([[AK, np.zeros((nk, n1))], [B1 @ CK, A1]])
-    Bm = np.vstack([BKy @ Sel, B1 @ DKy @ Sel])
-    Br = np.vstack([BKr, B1 @ DKr])
-    C = np.zeros((m, nk + n1))
-    C[cyc] = np.hstack([np.zeros((2, nk)), W1out @ C1])
+    A = np.block([[AF, np.zeros((nf, nk + n1))], [-BKy @ CyF, AK, np.zeros((nk, n1))],
+                  [-B1 @ DKy @ CyF, B1 @ CK, A1]])
+    Bm = np.vstack([np.zeros((nf, len(meas))), BKy @ Sel, B1 @ DKy @ Sel])
+    Br = np.vstack([BF, BKr, B1 @ DKr])
+    C = np.zeros((m, nf + nk + n1))
+    C[cyc] = np.hstack([CuF, np.zeros((2, nk)), W1out @ C1])
+    Dr = np.zeros((m, nr))
+    Dr[cyc] = DuF
     Dm = -K_in[:, [states.index(s) for s in meas]]
-    return control.ss(A, np.hstack([Br, Bm]), C, np.hstack([np.zeros((m, len(tracked))), Dm]),
+    return control.ss(A, np.hstack([Br, Bm]), C, np.hstack([Dr, Dm]),
                       inputs=[f"{s}_cmd" for s in tracked] + meas, outputs=list(inputs),
-                      states=[f"kinf{i}" for i in range(nk)] + [f"w1_{i}" for i in range(n1)])
+                      states=[f"ff{i}" for i in range(nf)] + [f"kinf{i}" for i in range(nk)]
+                      + [f"w1_{i}" for i in range(n1)])
+
+
+def feedforward(Aa, Bc, states, reference, carried=FEEDFORWARD_STATES):
+    """The model-following feedforward of `design_loop_shaping(..., model_following=True)`
+    (module notes, step 6): the reference model and the cyclic that makes the design
+    model follow it.
+
+    Parameters
+    ----------
+    Aa : ndarray, shape (n, n)
+        Design model with its inner loops closed [SI, rad].
+    Bc : ndarray, shape (n, 2)
+        Its cyclic columns (θ1c, θ1s) [per rad].
+    states : sequence of str
+        The design model's state names (p, q, φ, θ and `carried` among them).
+    reference : tuple of ndarray
+        `reference_model` (A_r, B_r, C_r, D_r): states (φ_r, φ̇_r, θ_r, θ̇_r).
+    carried : tuple of str
+        Design-model states the feedforward simulates (x_f).
+
+    Returns
+    -------
+    (A_F, B_F, C_F, D_F) : tuple of ndarray
+        Input r (2, [rad]), outputs [u_ff (θ1c, θ1s) [rad]; y_ref (φ_r, θ_r) [rad]],
+        states [x_r; x_f] (4 + len(carried)).
+
+    Raises
+    ------
+    AnalysisError
+        If a state is missing.
+    SynthesisError
+        If the cyclic does not reach p and q independently, or the carried states'
+        zero dynamics are not stable.
+    """
+    S = list(states)
+    for s in ("p", "q", "phi", "theta") + tuple(carried):
+        if s not in S:
+            raise AnalysisError(f"the design model lacks the state {s!r} the feedforward needs")
+    Ar, Br, Cr, _ = reference
+    i = S.index
+    n, nf = len(S), len(carried)
+    T = np.zeros((n, 4))
+    for k, s in enumerate(("phi", "p", "theta", "q")):
+        T[i(s), k] = 1.0
+    E = np.eye(n)[:, [i(s) for s in carried]]
+    R = np.eye(n)[[i("p"), i("q")]]
+    RB = R @ Bc
+    if np.linalg.cond(RB) > 1e8:
+        raise SynthesisError("the cyclic does not command the roll and pitch accelerations independently")
+    M = np.linalg.inv(RB)
+    Fx, Fr, Ff = M @ (Ar[[1, 3]] - R @ Aa @ T), M @ Br[[1, 3]], -M @ R @ Aa @ E
+    A = np.block([[Ar, np.zeros((4, nf))], [E.T @ (Aa @ T + Bc @ Fx), E.T @ (Aa @ E + Bc @ Ff)]])
+    zero_dynamics = np.linalg.eigvals(A[4:, 4:]) if nf else np.zeros(0)
+    if zero_dynamics.size and zero_dynamics.real.max() >= 0:
+        raise SynthesisError(f"the model-following feedforward's zero dynamics of {tuple(carried)} are unstable "
+                             f"(largest real part {zero_dynamics.real.max():.3g} 1/s)")
+    B = np.vstack([Br, E.T @ Bc @ Fr])
+    C = np.block([[Fx, Ff], [Cr, np.zeros((2, nf))]])
+    D = np.vstack([Fr, np.zeros((2, 2))])
+    return A, B, C, D
 
 
 def _feedback_part(controller, n_cmd: int):
