@@ -3,7 +3,10 @@
 At each speed, on the UH-60A's 8-state residualised model (the LQR on the 9-state one
 with the heading): the Glover–McFarlane loop-shaping design (`design_loop_shaping`, its
 weights by one rule at every speed), its two-degree-of-freedom form
-(``degrees_of_freedom=2``: a decoupled reference model followed), the mixed-sensitivity
+(``degrees_of_freedom=2``: a decoupled reference model followed), its explicit
+model-following form ("loop shaping MF", ``model_following=True``: the same feedback on
+the error from the reference model, a feedforward through the design model's inverse),
+the mixed-sensitivity
 design (`design_hinf`) and the LQR (`design_lqr`). For each: ε (loop shaping), phase and
 gain margins per loop, the slowest closed-loop root on the design model, on the full
 model and on the full model with Keller's wake curvature (K_R = 1.5), the steady-state
@@ -95,6 +98,7 @@ def designs(full):
     out = {}
     for name, build in (("loop shaping", lambda: design_loop_shaping(red)),
                         ("loop shaping 2-DOF", lambda: design_loop_shaping(red, degrees_of_freedom=2)),
+                        ("loop shaping MF", lambda: design_loop_shaping(red, model_following=True)),
                         ("H-inf mixed sens.", lambda: design_hinf(red, method="slycot")),
                         ("LQR", lambda: design_lqr(red9))):
         with warnings.catch_warnings():

@@ -259,39 +259,36 @@ def designs_model_following(uh60a_lin):
     return {kt: design_loop_shaping(reduce(lin), model_following=True) for kt, lin in uh60a_lin.items()}
 
 
-def test_feedforward_makes_a_decoupled_design_model_follow_the_reference_exactly(uh60a_lin):
-    """The inversion of module notes step 6 on a design model whose (w, v, p, q, φ, θ)
-    block is closed under the cyclic (u and r cut out of it, the kinematics exact): the
-    feedforward alone, open loop, must put φ and θ on the reference model's response to
-    round-off, and keep u and r at zero."""
+def test_feedforward_with_every_state_carried_is_the_exact_inverse_of_the_design_model(designs_model_following):
+    """Module notes step 6: with u, w, v and r carried the feedforward inverts the design
+    model (inner loops closed) exactly, so on its own, open loop, it must put φ and θ on
+    the reference model's response to round-off; with fewer carried it does not."""
     import control
 
-    from helidyn import reduce
-    from helidyn.analysis.design import plant_matrices
     from helidyn.analysis.loop_shaping import CROSSOVER, feedforward, reference_model
 
-    red = reduce(uh60a_lin[80])
-    A, B = plant_matrices(red, ("theta_1c", "theta_1s"))
-    S = list(red.states)
-    i = S.index
-    block = [i(s) for s in ("w", "v", "p", "q", "phi", "theta")]
-    for j in (i("u"), i("r")):
-        A[block, j] = 0.0
-        A[j, :], B[j, :] = 0.0, 0.0
-    A[i("phi")], A[i("theta")] = np.eye(len(S))[i("p")], np.eye(len(S))[i("q")]
+    d = designs_model_following[80]
+    assert d.weights["feedforward_states"] == ("u", "w", "v", "r")
+    plant = d.weights["cyclic_plant"]
+    A, B = plant["A"], plant["B"]
+    S = list(d.plant.states)
     ref = reference_model([CROSSOVER["phi"], CROSSOVER["theta"]])
-    AF, BF, CF, DF = feedforward(A, B, S, ref)
-    n, nf = len(S), AF.shape[0]
-    # feedforward into the plant, open loop: outputs [φ − φ_r, θ − θ_r, u, r, φ_r, θ_r]
-    Cx = np.eye(n)[[i("phi"), i("theta"), i("u"), i("r")]]
-    series = control.ss(np.block([[AF, np.zeros((nf, n))], [B @ CF[:2], A]]), np.vstack([BF, B @ DF[:2]]),
-                        np.block([[np.vstack([-CF[2:], np.zeros((2, nf))]), Cx], [CF[2:], np.zeros((2, n))]]), 0)
     t = np.linspace(0.0, 8.0, 801)
-    for k in range(2):
-        y = control.forced_response(series, T=t, U=np.outer(np.eye(2)[k], np.full(t.size, 0.02))).outputs
-        assert np.max(np.abs(y[:4])) < 1e-12 * 0.02 * 1e3
-        assert y[4 + k, -1] / 0.02 == pytest.approx(1.0, abs=1e-3)
-        assert np.max(np.abs(y[4 + k])) > 0.019  # the reference itself moved
+    Cx = np.eye(len(S))[[S.index("phi"), S.index("theta")]]
+    for carried, worst in ((("u", "w", "v", "r"), 1e-11), (("w", "v"), None)):
+        AF, BF, CF, DF = feedforward(A, B, S, ref, carried)
+        n, nf = len(S), AF.shape[0]
+        # feedforward into the plant, open loop: outputs [φ − φ_r, θ − θ_r, φ_r, θ_r]
+        series = control.ss(np.block([[AF, np.zeros((nf, n))], [B @ CF[:2], A]]), np.vstack([BF, B @ DF[:2]]),
+                            np.block([[-CF[2:], Cx], [CF[2:], np.zeros((2, n))]]), 0)
+        for k in range(2):
+            y = control.forced_response(series, T=t, U=np.outer(np.eye(2)[k], np.full(t.size, 0.02))).outputs
+            assert y[2 + k, -1] / 0.02 == pytest.approx(1.0, abs=1e-3)  # the reference itself settled
+            error = np.max(np.abs(y[:2])) / 0.02
+            if worst is not None:
+                assert error < worst, (carried, k)
+            else:
+                assert error > 1e-3, (carried, k)  # u and r left out: not an inverse
 
 
 def test_model_following_loop_shaping_is_decoupled_in_hover_and_at_80_kt(designs_model_following, uh60a_lin):
@@ -309,6 +306,8 @@ def test_model_following_loop_shaping_is_decoupled_in_hover_and_at_80_kt(designs
         assert m.steady_state_error < 1e-6, kt
         assert m.slowest_root < 0.0, kt
         assert np.all(d.weights["feedforward_zero_dynamics"].real < 0.0)
+        # hover: the drift zeros are right of the origin with r carried, so r is left out
+        assert d.weights["feedforward_states"] == (("u", "w", "v") if kt == 0 else ("u", "w", "v", "r"))
         one_dof = design_loop_shaping(reduce(uh60a_lin[kt]))
         assert d.weights["epsilon"] == pytest.approx(one_dof.weights["epsilon"], rel=1e-9)
 

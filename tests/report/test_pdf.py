@@ -123,7 +123,9 @@ def test_loop_shaping_pages_are_drawn_within_the_page():
     designs[120.0, "LQR"] = _AttitudeDesign(design="the Riccati equation has no solution")
     sigma = {s: (w, np.stack([1 / w, 0.1 / w], 1), np.stack([3 / w, 0.3 / w], 1), np.stack([2 / w, 1 / w], 1))
              for s in speeds}
-    ls = _LoopShaping(designs=designs, sigma=sigma, t=t, steps=steps, k_mid=2, kr_speeds=speeds[1:],
+    nonlinear = {"phi": (t[:31], step[:31]), "theta": "the nonlinear closed loop diverged at t = 0.4 s"}
+    ls = _LoopShaping(designs=designs, sigma=sigma, t=t, steps=steps, nonlinear_steps=nonlinear, k_mid=2,
+                      kr_speeds=speeds[1:],
                       note="wake-curvature models (K_R = 1.5) at 40, 80, 120 kt", elapsed=3.0)
     r = SimpleNamespace(ac=SimpleNamespace(name="test"), speeds_kt=speeds, lins=[SimpleNamespace(A=np.eye(61))],
                         loop_shaping=ls)
@@ -169,3 +171,10 @@ def test_loop_shaping_analysis_at_80_kt(uh60a_aircraft, uh60a_trims, uh60a_lin, 
     phi = ls.steps[80.0, "loop shaping"]["phi"]
     assert phi.shape == (ls.t.size, 2) and 0.9 < phi[-1, 0] < 1.1 and abs(phi[-1, 1]) < 0.1
     assert (80.0, "LQR") in ls.steps
+    # the model-following form: decoupled on the full model and on the nonlinear one
+    phi_mf = ls.steps[80.0, "loop shaping MF"]["phi"]
+    assert 0.9 < phi_mf[-1, 0] < 1.1 and np.max(np.abs(phi_mf[:, 1])) < 0.1
+    for cmd, (on, off) in (("phi", (0, 1)), ("theta", (1, 0))):
+        tn, yn = ls.nonlinear_steps[cmd]
+        k = np.searchsorted(tn, 1.0)
+        assert tn[-1] == pytest.approx(3.0) and abs(yn[k, off]) < 0.1 * abs(yn[k, on])

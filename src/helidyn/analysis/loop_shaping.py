@@ -67,28 +67,28 @@ damper on the pedal, heave damping and speed feedback on the collective):
    state). ε is then b_{Gs,K₂}, the margin of the feedback part alone.
 6. *Explicit model following* (``model_following=True``, with one degree of freedom;
    the architecture of the model-following helicopter control laws, e.g. Tischler et al.,
-   *Practical Methods for Aircraft and Rotorcraft Flight Control Design*, AIAA 2017,
-   ch. 10). The command drives the decoupled reference model T_ref of step 5
+   *Practical Methods for Aircraft and Rotorcraft Flight Control Design*, AIAA 2017).
+   The command drives the decoupled reference model T_ref of step 5
    (ẋ_r = A_r x_r + B_r r; per axis the attitude and its rate); the feedback K∞ of step 3
    acts on the error, v = K∞ W2 (y − y_ref), and a feedforward through the design
-   model's inverse puts the cyclic where the reference asks it. Along the reference the
-   design model's state is x = T x_r + E x_f: φ = φ_r, p = φ̇_r, θ = θ_r, q = θ̇_r, with
-   x_f = (w, v) (`FEEDFORWARD_STATES`), the velocities an attitude change drives within
-   a second, carried as the feedforward's own states, and the other states (u, r) left
-   to the feedback. With R the p and q rows and (A_a, B_c) the design model with its
-   inner loops closed and the cyclic,
+   model's inverse puts the cyclic where the reference asks it. The design model with
+   its inner loops closed, (A_a, B_c), from the cyclic to y = (φ, θ), has relative
+   degree 2 in each output, so (`feedforward`) along the reference its state is
+   x = O⁺ (y_r, ẏ_r) + N η, O = [C; C A_a], N a basis of ker O, and
 
-       u_ff = (R B_c)⁻¹ [R_r (A_r x_r + B_r r) − R A_a (T x_r + E x_f)],
-       ẋ_f = Eᵀ [A_a (T x_r + E x_f) + B_c u_ff],
+       u_ff = (C A_a B_c)⁻¹ (ÿ_r − C A_a² x),   η̇ = Nᵀ (A_a x + B_c u_ff),
 
-   i.e. the p and q equations of the design model solved for the cyclic that gives the
-   reference's angular accelerations (R_r: the rate rows of the reference). The
-   feedforward's own dynamics are the zero dynamics of (w, v) with the attitudes held
-   (stable at every speed of the UH-60A, −0.012 1/s in hover and faster above; the
-   design is refused where they are not). u (the speed drift at constant attitude,
-   whose zero is within 0.001 1/s of the origin in hover) is not carried. W1 integrates
-   the error, so y = y_ref = r in steady state: the DC gain is exactly I with no
-   prefilter, and ε is that of the feedback, as with one degree of freedom.
+   with ẏ_r and ÿ_r from the reference's states. This is the exact inverse of the
+   design model; η's dynamics are its zero dynamics, the transmission zeros of the
+   cyclic-to-attitude plant. In hover two of them are the translational drift at
+   constant attitude, within 0.001 1/s of the origin and on its right: there the
+   inverse is taken of the design model with the yaw rate held at zero (r left to the
+   yaw damper and the feedback), whose zero dynamics are at −0.0045 1/s and slower.
+   The rule: the first set of `FEEDFORWARD_STATES` (the states kept besides p, q, φ, θ;
+   the others held at zero) whose zero dynamics lie left of
+   `ZERO_DYNAMICS_LIMIT`. W1 integrates the error, so y = y_ref = r in steady state: the
+   DC gain is exactly I with no prefilter, and ε is that of the feedback, as with one
+   degree of freedom.
 """
 
 from __future__ import annotations
@@ -102,7 +102,8 @@ from ..linearize import LinearModel
 from .design import Design, close_loop, frequency_response, loop_margins, plant_matrices
 from .reduction import PILOT_INPUTS
 
-__all__ = ["CROSSOVER", "RHO", "REFERENCE_DAMPING", "FEEDFORWARD_STATES", "design_loop_shaping", "feedforward", "reference_model", "two_dof_plant",
+__all__ = ["CROSSOVER", "RHO", "REFERENCE_DAMPING", "FEEDFORWARD_STATES", "ZERO_DYNAMICS_LIMIT",
+           "design_loop_shaping", "feedforward", "reference_model", "two_dof_plant",
            "ncf_controller", "ncf_margin", "observer_form", "align"]
 
 #: Desired crossover per attitude axis [rad/s] (see the module docstring for the reason).
@@ -112,9 +113,13 @@ CROSSOVER = {"phi": 2.5, "theta": 2.0}
 #: 1 to 3).
 RHO = 2.0
 
-#: Design-model states the model-following feedforward carries as its own (module
-#: notes, step 6): heave and side velocity.
-FEEDFORWARD_STATES = ("w", "v")
+#: Design-model states the model-following feedforward may carry as its own (module
+#: notes, step 6), in the order tried: the first set whose zero dynamics are all left of
+#: `ZERO_DYNAMICS_LIMIT` is used.
+FEEDFORWARD_STATES = (("u", "w", "v", "r"), ("u", "w", "v"), ("w", "v"))
+
+#: Slowest zero dynamics the feedforward accepts [1/s] (a time to halve of about 12 min).
+ZERO_DYNAMICS_LIMIT = -1e-3
 
 #: Damping ratio of the 2-DOF reference model (second order per axis, ω_n at the axis's
 #: crossover: about 0.68 of a step reached at 1 s in pitch, 0.80 in roll).
@@ -359,8 +364,9 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
         ``weights`` holds "epsilon" (1/gamma), "epsilon_max", "gamma_min",
         "crossover", "W1" (system data), "W_align", "W2", "K_inf" (system data of the
         controller K∞ used), "K_inf_full_order", "inner_gains", "speed_gain", "shaped";
-        with model following "feedforward" (system data of `feedforward`) and
-        "feedforward_zero_dynamics" (its eigenvalues of x_f [1/s]).
+        with model following "feedforward" (system data of `feedforward`),
+        "feedforward_states" (x_f) and "feedforward_zero_dynamics" (the eigenvalues of
+        its x_f block [1/s]).
 
     Raises
     ------
@@ -423,11 +429,11 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
         # v = K∞ y_att − K∞(0) r: the command enters after K∞'s dynamics (module notes, step 4)
         extra = {"gamma_factor": gamma_factor}
         if model_following:
-            ff = feedforward(Aa, Ba, S, reference_model(wcs, reference_damping))
+            ff, carried, zeros = _feedforward_by_rule(Aa, Ba, S, reference_model(wcs, reference_damping))
             command = (np.zeros((AK.shape[0], len(tracked))), np.zeros((2, len(tracked))), ff)
             extra |= {"model_following": True, "reference_damping": reference_damping,
-                      "feedforward": dict(zip("ABCD", ff)),
-                      "feedforward_zero_dynamics": np.linalg.eigvals(ff[0][4:, 4:]),
+                      "feedforward": dict(zip("ABCD", ff)), "feedforward_states": carried,
+                      "feedforward_zero_dynamics": zeros,
                       "rule": "fixed desired crossover per axis; W1 aligned and scaled on each speed's plant; "
                               "reference model at the crossovers, followed through the design model's inverse"}
         else:
@@ -605,7 +611,21 @@ def _controller(AK, BKr, BKy, CK, DKr, DKy, A1, B1, C1, W1out, K_in, states, mea
                       + [f"w1_{i}" for i in range(n1)])
 
 
-def feedforward(Aa, Bc, states, reference, carried=FEEDFORWARD_STATES):
+def _feedforward_by_rule(Aa, Bc, states, reference):
+    """`feedforward` with the first carried set of `FEEDFORWARD_STATES` whose zero
+    dynamics lie left of `ZERO_DYNAMICS_LIMIT`: (system, carried, zero dynamics)."""
+    tried = []
+    for carried in FEEDFORWARD_STATES:
+        ff = feedforward(Aa, Bc, states, reference, carried)
+        zeros = np.linalg.eigvals(ff[0][4:, 4:])
+        if zeros.real.max() <= ZERO_DYNAMICS_LIMIT:
+            return ff, carried, zeros
+        tried.append(f"{carried}: {zeros.real.max():.3g}")
+    raise SynthesisError("no model-following feedforward with stable zero dynamics (slowest real part per carried "
+                         f"set, 1/s: {'; '.join(tried)})")
+
+
+def feedforward(Aa, Bc, states, reference, carried=FEEDFORWARD_STATES[0]):
     """The model-following feedforward of `design_loop_shaping(..., model_following=True)`
     (module notes, step 6): the reference model and the cyclic that makes the design
     model follow it.
@@ -621,46 +641,58 @@ def feedforward(Aa, Bc, states, reference, carried=FEEDFORWARD_STATES):
     reference : tuple of ndarray
         `reference_model` (A_r, B_r, C_r, D_r): states (φ_r, φ̇_r, θ_r, θ̇_r).
     carried : tuple of str
-        Design-model states the feedforward simulates (x_f).
+        Design-model states kept besides p, q, φ, θ; the others are held at zero.
 
     Returns
     -------
     (A_F, B_F, C_F, D_F) : tuple of ndarray
         Input r (2, [rad]), outputs [u_ff (θ1c, θ1s) [rad]; y_ref (φ_r, θ_r) [rad]],
-        states [x_r; x_f] (4 + len(carried)).
+        states [x_r; η] (4 + len(carried)), η the coordinates of the kept model's state
+        along the reference that the attitudes and their rates do not fix.
 
     Raises
     ------
     AnalysisError
         If a state is missing.
     SynthesisError
-        If the cyclic does not reach p and q independently, or the carried states'
-        zero dynamics are not stable.
+        If the cyclic does not reach the roll and pitch accelerations independently, or
+        reaches the attitudes directly (relative degree below 2).
+
+    Notes
+    -----
+    Exact inversion of the kept model (A_s, B_s, C_s), y = C_s x = (φ, θ), relative
+    degree 2 in each output: x = O⁺ z + N η with O = [C_s; C_s A_s], z = (y_r, ẏ_r),
+    N an orthonormal basis of ker O; u_ff = (C_s A_s B_s)⁻¹ (ÿ_r − C_s A_s² x),
+    η̇ = Nᵀ (A_s x + B_s u_ff). The eigenvalues of A_F's η block are the zero dynamics
+    of the kept model; the caller checks them (`design_loop_shaping` by the rule of
+    `FEEDFORWARD_STATES`).
     """
+    import scipy.linalg
+
     S = list(states)
     for s in ("p", "q", "phi", "theta") + tuple(carried):
         if s not in S:
             raise AnalysisError(f"the design model lacks the state {s!r} the feedforward needs")
     Ar, Br, Cr, _ = reference
-    i = S.index
-    n, nf = len(S), len(carried)
-    T = np.zeros((n, 4))
-    for k, s in enumerate(("phi", "p", "theta", "q")):
-        T[i(s), k] = 1.0
-    E = np.eye(n)[:, [i(s) for s in carried]]
-    R = np.eye(n)[[i("p"), i("q")]]
-    RB = R @ Bc
-    if np.linalg.cond(RB) > 1e8:
+    keep = [S.index(s) for s in S if s in ("p", "q", "phi", "theta") or s in carried]
+    As, Bs = Aa[np.ix_(keep, keep)], Bc[keep]
+    Cs = np.eye(len(keep))[[keep.index(S.index("phi")), keep.index(S.index("theta"))]]
+    CAB = Cs @ As @ Bs
+    if np.abs(Cs @ Bs).max() > 1e-9 * np.abs(CAB).max():
+        raise SynthesisError("the cyclic moves the attitudes directly: the feedforward needs relative degree 2")
+    if np.linalg.cond(CAB) > 1e8:
         raise SynthesisError("the cyclic does not command the roll and pitch accelerations independently")
-    M = np.linalg.inv(RB)
-    Fx, Fr, Ff = M @ (Ar[[1, 3]] - R @ Aa @ T), M @ Br[[1, 3]], -M @ R @ Aa @ E
-    A = np.block([[Ar, np.zeros((4, nf))], [E.T @ (Aa @ T + Bc @ Fx), E.T @ (Aa @ E + Bc @ Ff)]])
-    zero_dynamics = np.linalg.eigvals(A[4:, 4:]) if nf else np.zeros(0)
-    if zero_dynamics.size and zero_dynamics.real.max() >= 0:
-        raise SynthesisError(f"the model-following feedforward's zero dynamics of {tuple(carried)} are unstable "
-                             f"(largest real part {zero_dynamics.real.max():.3g} 1/s)")
-    B = np.vstack([Br, E.T @ Bc @ Fr])
-    C = np.block([[Fx, Ff], [Cr, np.zeros((2, nf))]])
+    O = np.vstack([Cs, Cs @ As])
+    N = scipy.linalg.null_space(O)
+    P = np.eye(4)[[0, 2, 1, 3]]  # (φ_r, φ̇_r, θ_r, θ̇_r) -> z = (φ_r, θ_r, φ̇_r, θ̇_r)
+    X = np.linalg.pinv(O) @ P  # x = X x_r + N η
+    M = np.linalg.inv(CAB)
+    CA2 = Cs @ As @ As
+    Fx, Fe, Fr = M @ (Ar[[1, 3]] - CA2 @ X), -M @ CA2 @ N, M @ Br[[1, 3]]
+    ne = N.shape[1]
+    A = np.block([[Ar, np.zeros((4, ne))], [N.T @ (As @ X + Bs @ Fx), N.T @ (As @ N + Bs @ Fe)]])
+    B = np.vstack([Br, N.T @ Bs @ Fr])
+    C = np.block([[Fx, Fe], [Cr, np.zeros((2, ne))]])
     D = np.vstack([Fr, np.zeros((2, 2))])
     return A, B, C, D
 

@@ -647,7 +647,11 @@ WAKE_CURVATURE = 1.5
 GENHEL_WAKE_CURVATURE_LIMIT_KT = 20.0
 
 #: The attitude designs of the loop-shaping page, in the order shown.
-_DESIGN_NAMES = ("loop shaping", "loop shaping 2-DOF", "H∞ mixed sensitivity", "LQR")
+_DESIGN_NAMES = ("loop shaping", "loop shaping 2-DOF", "loop shaping MF", "H∞ mixed sensitivity", "LQR")
+
+#: The loop-shaping form whose steps the loop-shaping page draws: explicit model
+#: following, the same feedback as the 1-DOF design (whose loops the page draws).
+_KEPT_LOOP_SHAPING = "loop shaping MF"
 
 
 @dataclass(frozen=True)
@@ -694,9 +698,13 @@ class _LoopShaping:
     t : ndarray
         Times of `steps` [s].
     steps : dict of (float, str) to dict
-        On the full model, loop shaping at each speed and the other designs at the
-        design speed: per command ("phi", "theta"), the attitudes (φ, θ) per unit
-        command, shape (n_t, 2).
+        On the full model, loop shaping (1-DOF and model following) at each speed and
+        the other designs at the design speed: per command ("phi", "theta"), the
+        attitudes (φ, θ) per unit command, shape (n_t, 2).
+    nonlinear_steps : dict of str to tuple
+        The model-following design around the nonlinear model at the design speed, per
+        command: (t [s], attitudes (φ, θ) per unit command, shape (n_t, 2)); a str where
+        the simulation failed.
     k_mid : int
         The design speed's index.
     kr_speeds : tuple of float
@@ -714,6 +722,7 @@ class _LoopShaping:
     sigma: dict
     t: np.ndarray
     steps: dict
+    nonlinear_steps: dict
     k_mid: int
     kr_speeds: tuple
     note: str
@@ -745,6 +754,31 @@ def _attitude_steps(design, lin, t: np.ndarray) -> dict:
         y = control.forced_response(cl, T=t, U=U).outputs
         per[a] = np.stack([y[outs.index("phi")], y[outs.index("theta")]], axis=1)
     return per
+
+
+#: Step of the nonlinear checks on the loop-shaping page [rad] (small: the linear model's
+#: range) and their length [s].
+_NONLINEAR_STEP, _NONLINEAR_T_END = 0.02, 3.0
+
+
+def _nonlinear_steps(design, trim_result, lin) -> dict:
+    """`design` around the nonlinear model, a `_NONLINEAR_STEP` step of each attitude
+    command: per command (t, attitudes (φ, θ) per unit command), or the reason it
+    failed (a str)."""
+    from ..analysis.closed_loop import simulate_closed_loop
+
+    if isinstance(design, str):
+        return {a: design for a in ("phi", "theta")}
+    out = {}
+    for a in ("phi", "theta"):
+        try:
+            r = simulate_closed_loop(design, trim_result, lin, {a: _NONLINEAR_STEP}, t_end=_NONLINEAR_T_END)
+        except RuntimeError as exc:  # a diverged simulation is shown as such
+            out[a] = str(exc)[:120]
+            continue
+        cols = [r.outputs.index("phi"), r.outputs.index("theta")]
+        out[a] = (r.t, r.nonlinear[:, cols] / _NONLINEAR_STEP)
+    return out
 
 
 def _kr_models(ac, speeds_kt, trims, altitude: float) -> tuple[dict, list]:
@@ -788,6 +822,7 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
         mine = {"H∞ mixed sensitivity": None if isinstance(hinf, str) else hinf.design, "LQR": lqr.design}
         builds = {"loop shaping": lambda: design_loop_shaping(red),
                   "loop shaping 2-DOF": lambda: design_loop_shaping(red, degrees_of_freedom=2),
+                  "loop shaping MF": lambda: design_loop_shaping(red, model_following=True),
                   "H∞ mixed sensitivity": lambda: design_hinf(red, method="slycot"),
                   "LQR": lambda: design_lqr(red9)}
         full_kr = kr.get(s)
@@ -825,10 +860,13 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
         sigma[s] = (w, _singular_values(tuple(wt["cyclic_plant"][x] for x in "ABCD"), w),
                     _singular_values(shaped, w), _singular_values(loop, w))
         steps[s, "loop shaping"] = _attitude_steps(d, lin, t)
+        if not isinstance(designs[s, _KEPT_LOOP_SHAPING].design, str):
+            steps[s, _KEPT_LOOP_SHAPING] = _attitude_steps(designs[s, _KEPT_LOOP_SHAPING].design, lin, t)
     for name in _DESIGN_NAMES[1:]:  # the other designs' steps at the design speed
         d = designs[speeds_kt[k_mid], name].design
         if not isinstance(d, str):
             steps[speeds_kt[k_mid], name] = _attitude_steps(d, lin=lins[k_mid], t=t)
+    nonlinear = _nonlinear_steps(designs[speeds_kt[k_mid], _KEPT_LOOP_SHAPING].design, trims[k_mid], lins[k_mid])
     if inflow != "dynamic":
         note = f"no wake-curvature models: the report was run with {inflow} inflow"
     else:
@@ -838,7 +876,8 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
                    "sensitivity case: GenHel's UH-60A schedule lowers K_R to 0 at 40 kt)" if beyond else "")
                 + (f"; failed: {'; '.join(failed)}" if failed else ""))
     kr_open_loop = {s: float(np.linalg.eigvals(lin.A).real.max()) for s, lin in kr.items()}
-    return _LoopShaping(designs=designs, sigma=sigma, t=t, steps=steps, k_mid=k_mid, kr_speeds=tuple(kr), note=note,
+    return _LoopShaping(designs=designs, sigma=sigma, t=t, steps=steps, nonlinear_steps=nonlinear, k_mid=k_mid,
+                        kr_speeds=tuple(kr), note=note,
                         elapsed=time.perf_counter() - start, kr_open_loop=kr_open_loop)
 
 
@@ -1424,14 +1463,25 @@ def _loop_shaping_page(r: _Results, ls: _LoopShaping):
     commands = (("phi", "roll-attitude command φ_cmd"), ("theta", "pitch-attitude command θ_cmd"))
     for k, (cmd, label) in enumerate(commands):
         a = fig.add_subplot(grid[n_sv, k])
+        on, off = (0, 1) if cmd == "phi" else (1, 0)
         for j, s in enumerate(speeds):
-            y = ls.steps[s, "loop shaping"][cmd]
-            on, off = (0, 1) if cmd == "phi" else (1, 0)
+            y = ls.steps.get((s, _KEPT_LOOP_SHAPING), ls.steps[s, "loop shaping"])[cmd]
             a.plot(ls.t, y[:, on], "-", color=f"C{j}", lw=1.2, label=f"{s:g} kt")
             a.plot(ls.t, y[:, off], "--", color=f"C{j}", lw=0.9)
+        s_mid = r.speeds_kt[ls.k_mid]
+        nl = ls.nonlinear_steps.get(cmd)
+        if isinstance(nl, tuple) and s_mid in speeds:
+            tn, yn = nl
+            every = max(1, len(tn) // 25)
+            c = f"C{speeds.index(s_mid)}"
+            a.plot(tn[::every], yn[::every, on], "o", color=c, ms=3.5, mfc="none", label=f"{s_mid:g} kt nonlinear")
+            a.plot(tn[::every], yn[::every, off], "s", color=c, ms=3, mfc="none")
         a.axhline(1.0, color="k", lw=0.6, ls=":")
-        a.set_title(f"unit step of the {label}\n(solid: {cmd} on-axis; dashed: {'theta' if cmd == 'phi' else 'phi'} "
-                    "off-axis)", fontsize=8)
+        a.axvline(1.0, color="0.5", lw=0.6, ls=":")
+        a.set_title(f"unit step of the {label}\nsolid: {cmd} on-axis; dashed: {'theta' if cmd == 'phi' else 'phi'} "
+                    f"off-axis;\nmarkers: nonlinear model ({_NONLINEAR_STEP:g} rad step)"
+                    + ("\n" + _wrap(f"nonlinear failed: {nl}", 8, width_in=A4[0] / 2 - 0.6) if isinstance(nl, str)
+                       else ""), fontsize=8)
         a.set_xlabel("time [s]", fontsize=8)
         a.set_ylabel("attitude per unit command", fontsize=8)
         a.tick_params(labelsize=7)
@@ -1442,8 +1492,9 @@ def _loop_shaping_page(r: _Results, ls: _LoopShaping):
     factor = f"{first.weights.get('gamma_factor', math.nan):g}" if first else "-"
     _suptitle(fig, f"{r.ac.name}: H∞ loop shaping (Glover–McFarlane), attitude command / attitude hold\n"
               f"Designed on the 8-state model at each speed, one rule: desired crossover {crossing} (dotted), W1 "
-              f"aligned at crossover with integral action and roll-off, W2 = I, γ = {factor} γ_min; steps on the full "
-              f"{r.lins[0].A.shape[0]}-state model"
+              f"aligned at crossover with integral action and roll-off, W2 = I, γ = {factor} γ_min; steps of its "
+              "model-following form (the same feedback on the error from a decoupled reference model, feedforward "
+              f"through the design model's inverse) on the full {r.lins[0].A.shape[0]}-state model"
               + (f" (the first {len(speeds)} speeds of {len(ls.sigma)})." if len(ls.sigma) > len(speeds) else "."),
               fontsize=9)
     return fig
@@ -1557,8 +1608,8 @@ def _designs_page(r: _Results, ls: _LoopShaping):
         a.tick_params(labelsize=7)
         a.grid(True, alpha=0.3)
         a.legend(fontsize=7, loc="center right")
-    _suptitle(fig, f"{r.ac.name}: attitude designs per speed, loop shaping (1- and 2-DOF) beside H∞ mixed "
-              "sensitivity and LQR\n"
+    _suptitle(fig, f"{r.ac.name}: attitude designs per speed, loop shaping (1-DOF, 2-DOF, model following MF) "
+              "beside H∞ mixed sensitivity and LQR\n"
               f"Loop shaping and LQR at every speed, H∞ mixed sensitivity at {r.speeds_kt[ls.k_mid]:g} kt (the "
               f"report's design); {ls.note}; the designs and models of these two pages took {ls.elapsed:.0f} s.",
               fontsize=9)
