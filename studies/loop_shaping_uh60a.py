@@ -20,6 +20,11 @@ tables.
 
     python studies/loop_shaping_uh60a.py [--smoke] [--free-wake] [--out DIR] [--cache DIR]
 
+With ``--free-wake`` also "MF central model": the model-following design on the
+central model of the speed's inflow models (the mean of the reduced dynamic-inflow and
+free-wake models, and the K_R model up to 20 kt, where GenHel uses it), a design for
+every inflow model at once.
+
 ``--cache DIR`` keeps the linear models in DIR (``dyn_<kt>.npz``, ``kr_<kt>.npz``,
 ``fw_<kt>.npz``).
 """
@@ -27,6 +32,7 @@ tables.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 import os
 import sys
@@ -92,11 +98,30 @@ def linear_models(speeds_kt, cache=None, *, free_wake=False, smoke=False):
     return models
 
 
-def designs(full):
-    """The three designs on the models reduced from `full`; a str where one fails."""
+#: Speeds up to which GenHel's UH-60A holds K_R = 1.5 [kt] (J-GenHel H60_constants.jl,
+#: KRsched): the inflow models a design must be robust to include the K_R model there.
+K_R_SPEED_LIMIT = 20.0
+
+
+def central_model(reduced):
+    """The mean of reduced models with the same states and inputs (their A and B
+    averaged entry by entry): a design model at the centre of a set of plants."""
+    first = reduced[0]
+    for r in reduced[1:]:
+        if tuple(r.states) != tuple(first.states) or tuple(r.inputs) != tuple(first.inputs):
+            raise ValueError("central_model: the models must have the same states and inputs")
+    return dataclasses.replace(first, A=np.mean([np.asarray(r.A) for r in reduced], axis=0),
+                               B=np.mean([np.asarray(r.B) for r in reduced], axis=0))
+
+
+def designs(full, central=None):
+    """The designs on the models reduced from `full` (and the model-following design on
+    `central`, where given); a str where one fails."""
     red, red9 = reduce(full), reduce(full, keep="rigid_body_with_heading")
     out = {}
-    for name, build in (("loop shaping", lambda: design_loop_shaping(red)),
+    central_design = (("MF central model", lambda: design_loop_shaping(central, model_following=True)),) \
+        if central is not None else ()
+    for name, build in central_design + (("loop shaping", lambda: design_loop_shaping(red)),
                         ("loop shaping 2-DOF", lambda: design_loop_shaping(red, degrees_of_freedom=2)),
                         ("loop shaping MF", lambda: design_loop_shaping(red, model_following=True)),
                         ("H-inf mixed sens.", lambda: design_hinf(red, method="slycot")),
@@ -136,7 +161,11 @@ def run(speeds_kt, cache=None, *, free_wake=False, smoke=False):
         full, full_kr = lins["dyn"], lins["kr"]
         red_kr = reduce(full_kr)
         red9_kr = reduce(full_kr, keep="rigid_body_with_heading")
-        for name, d in designs(full).items():
+        central = None
+        if "fw" in lins:  # every inflow model of this speed: dynamic inflow, the free wake, K_R where GenHel has it
+            models = [full, lins["fw"]] + ([full_kr] if kt <= K_R_SPEED_LIMIT else [])
+            central = central_model([reduce(m) for m in models])
+        for name, d in designs(full, central).items():
             if isinstance(d, str):
                 rows.append((kt, name, d))
                 continue

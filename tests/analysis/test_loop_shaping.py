@@ -262,7 +262,8 @@ def designs_model_following(uh60a_lin):
 def test_feedforward_with_every_state_carried_is_the_exact_inverse_of_the_design_model(designs_model_following):
     """Module notes step 6: with u, w, v and r carried the feedforward inverts the design
     model (inner loops closed) exactly, so on its own, open loop, it must put φ and θ on
-    the reference model's response to round-off; with fewer carried it does not."""
+    the reference model's response to round-off, and its own states are the plant's u,
+    w, v, r; with fewer carried it does not."""
     import control
 
     from helidyn.analysis.loop_shaping import CROSSOVER, feedforward, reference_model
@@ -274,21 +275,22 @@ def test_feedforward_with_every_state_carried_is_the_exact_inverse_of_the_design
     S = list(d.plant.states)
     ref = reference_model([CROSSOVER["phi"], CROSSOVER["theta"]])
     t = np.linspace(0.0, 8.0, 801)
-    Cx = np.eye(len(S))[[S.index("phi"), S.index("theta")]]
     for carried, worst in ((("u", "w", "v", "r"), 1e-11), (("w", "v"), None)):
         AF, BF, CF, DF = feedforward(A, B, S, ref, carried)
         n, nf = len(S), AF.shape[0]
-        # feedforward into the plant, open loop: outputs [φ − φ_r, θ − θ_r, φ_r, θ_r]
+        Cx = np.eye(len(S))[[S.index(s) for s in ("phi", "theta") + carried]]
+        Cf = np.vstack([-CF[2:], -np.eye(nf)[4:]])
+        # feedforward into the plant, open loop: outputs [φ − φ_r, θ − θ_r, x_f − x[carried], φ_r, θ_r]
         series = control.ss(np.block([[AF, np.zeros((nf, n))], [B @ CF[:2], A]]), np.vstack([BF, B @ DF[:2]]),
-                            np.block([[-CF[2:], Cx], [CF[2:], np.zeros((2, n))]]), 0)
+                            np.block([[Cf, Cx], [CF[2:], np.zeros((2, n))]]), 0)
         for k in range(2):
             y = control.forced_response(series, T=t, U=np.outer(np.eye(2)[k], np.full(t.size, 0.02))).outputs
-            assert y[2 + k, -1] / 0.02 == pytest.approx(1.0, abs=1e-3)  # the reference itself settled
-            error = np.max(np.abs(y[:2])) / 0.02
+            assert y[-2 + k, -1] / 0.02 == pytest.approx(1.0, abs=1e-3)  # the reference itself settled
+            error = np.max(np.abs(y[:-2]), axis=1) / 0.02
             if worst is not None:
-                assert error < worst, (carried, k)
+                assert np.all(error < worst), (carried, k, error)
             else:
-                assert error > 1e-3, (carried, k)  # u and r left out: not an inverse
+                assert error[:2].max() > 1e-3, (carried, k)  # u and r left out: not an inverse
 
 
 def test_model_following_loop_shaping_is_decoupled_in_hover_and_at_80_kt(designs_model_following, uh60a_lin):

@@ -121,6 +121,11 @@ FEEDFORWARD_STATES = (("u", "w", "v", "r"), ("u", "w", "v"), ("w", "v"))
 #: Slowest zero dynamics the feedforward accepts [1/s] (a time to halve of about 12 min).
 ZERO_DYNAMICS_LIMIT = -1e-3
 
+#: Decay rate [1/s] of a feedforward state held at zero (one of `FEEDFORWARD_STATES[0]`
+#: not kept): it has no input and no output; it is there so that the controllers at
+#: every speed have the same states (`helidyn.analysis.scheduling`).
+HELD_STATE_DECAY = 1.0
+
 #: Damping ratio of the 2-DOF reference model (second order per axis, ω_n at the axis's
 #: crossover: about 0.68 of a step reached at 1 s in pitch, 0.80 in roll).
 REFERENCE_DAMPING = 0.8
@@ -423,7 +428,11 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
     Cs = np.hstack([Cy, np.zeros((2, n1))])
     gmin, X, Z = ncf_margin(As, Bs, Cs)
     if degrees_of_freedom == 1:
-        AK, BK, CK, DK = ncf_controller(As, Bs, Cs, gamma_factor * gmin, X, Z)
+        if model_following and order is None:  # observer form: its states estimate the shaped plant's (a schedule
+            H, F = observer_form(As, Bs, Cs, gamma_factor * gmin, X, Z)  # interpolates them across speeds)
+            AK, BK, CK, DK = As + H @ Cs + Bs @ F, -H, F, np.zeros((Bs.shape[1], Cs.shape[0]))
+        else:
+            AK, BK, CK, DK = ncf_controller(As, Bs, Cs, gamma_factor * gmin, X, Z)
         full_order = AK.shape[0]
         AK, BK, CK, DK = _reduced((AK, BK, CK, DK), order)
         # v = K∞ y_att − K∞(0) r: the command enters after K∞'s dynamics (module notes, step 4)
@@ -619,10 +628,26 @@ def _feedforward_by_rule(Aa, Bc, states, reference):
         ff = feedforward(Aa, Bc, states, reference, carried)
         zeros = np.linalg.eigvals(ff[0][4:, 4:])
         if zeros.real.max() <= ZERO_DYNAMICS_LIMIT:
-            return ff, carried, zeros
+            return _held_states_added(ff, carried), carried, zeros
         tried.append(f"{carried}: {zeros.real.max():.3g}")
     raise SynthesisError("no model-following feedforward with stable zero dynamics (slowest real part per carried "
                          f"set, 1/s: {'; '.join(tried)})")
+
+
+def _held_states_added(ff, carried):
+    """The feedforward (states [x_r; carried]) with the states of `FEEDFORWARD_STATES[0]`
+    it does not carry added as held ones (`HELD_STATE_DECAY`), in that order."""
+    A, B, C, D = ff
+    every = FEEDFORWARD_STATES[0]
+    rows = list(range(4)) + [4 + every.index(s) for s in carried]
+    n = 4 + len(every)
+    A2 = -HELD_STATE_DECAY * np.eye(n)
+    A2[np.ix_(rows, rows)] = A
+    B2 = np.zeros((n, B.shape[1]))
+    B2[rows] = B
+    C2 = np.zeros((C.shape[0], n))
+    C2[:, rows] = C
+    return A2, B2, C2, D
 
 
 def feedforward(Aa, Bc, states, reference, carried=FEEDFORWARD_STATES[0]):
@@ -647,8 +672,8 @@ def feedforward(Aa, Bc, states, reference, carried=FEEDFORWARD_STATES[0]):
     -------
     (A_F, B_F, C_F, D_F) : tuple of ndarray
         Input r (2, [rad]), outputs [u_ff (θ1c, θ1s) [rad]; y_ref (φ_r, θ_r) [rad]],
-        states [x_r; η] (4 + len(carried)), η the coordinates of the kept model's state
-        along the reference that the attitudes and their rates do not fix.
+        states [x_r; x_f] (4 + len(carried)), x_f the `carried` states of the design
+        model along the reference [SI].
 
     Raises
     ------
@@ -694,7 +719,13 @@ def feedforward(Aa, Bc, states, reference, carried=FEEDFORWARD_STATES[0]):
     B = np.vstack([Br, N.T @ Bs @ Fr])
     C = np.block([[Fx, Fe], [Cr, np.zeros((2, ne))]])
     D = np.vstack([Fr, np.zeros((2, 2))])
-    return A, B, C, D
+    # to the physical coordinates x_f = E_fᵀ x = E_fᵀ X x_r + E_fᵀ N η
+    Ef = np.eye(len(keep))[[keep.index(S.index(s)) for s in carried]]
+    T = np.block([[np.eye(4), np.zeros((4, ne))], [Ef @ X, Ef @ N]])
+    if np.linalg.cond(T) > 1e10:
+        raise SynthesisError(f"the states {tuple(carried)} do not parametrise the design model along the reference")
+    Ti = np.linalg.inv(T)
+    return T @ A @ Ti, T @ B, C @ Ti, D
 
 
 def _feedback_part(controller, n_cmd: int):
