@@ -2,7 +2,10 @@
 
 LQR attitude command / attitude hold (`design_lqr`, Bryson's rule at every speed, on
 the 9-state residualised model with the heading) every 20 kt from hover to 160 kt,
-gains and trim interpolated on airspeed (`helidyn.analysis.scheduling`). Two checks:
+gains and trim interpolated on airspeed (`helidyn.analysis.scheduling`), and beside it
+the model-following H∞ loop-shaping design (`design_loop_shaping(...,
+model_following=True)` on the 8-state model) scheduled on the same grid, its
+controller's matrices interpolated. Two checks:
 
 - frozen-parameter stability every 10 kt on the full 61-state linear model, with the
   speed loop the manoeuvre flies (θ_cmd = (0.2 rad/s / g) δu): the scheduled gains,
@@ -28,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from helidyn import Model, load_aircraft
+from helidyn.analysis.loop_shaping import design_loop_shaping
 from helidyn.analysis.scheduling import (SPEED_BANDWIDTH, SpeedProfile, frozen_check, schedule_designs,
                                          simulate_schedule)
 from helidyn.report.pdf import A4, text_page, write_pdf
@@ -46,6 +50,8 @@ def run(smoke: bool) -> dict:
     check_kt = np.array([10.0, 30.0]) if smoke else np.arange(0.0, 161.0, 10.0)
     held_kt = design_kt[-1] if smoke else 80
     sched = schedule_designs(model, np.array(design_kt, float) * KNOT, progress=True)
+    sched_mf = schedule_designs(model, np.array(design_kt, float) * KNOT, keep="rigid_body", progress=True,
+                                design=lambda red: design_loop_shaping(red, model_following=True))
     w = SPEED_BANDWIDTH
     checks = {f"scheduled ({_grid_label(design_kt)}), with the speed loop": frozen_check(
                   sched, check_kt * KNOT, speed_bandwidth=w),
@@ -53,11 +59,14 @@ def run(smoke: bool) -> dict:
               "hover gains held, with the speed loop": frozen_check(sched, check_kt * KNOT, fixed_speed=0.0,
                                                                      speed_bandwidth=w),
               f"{held_kt} kt gains held, with the speed loop": frozen_check(
-                  sched, check_kt * KNOT, fixed_speed=held_kt * KNOT, speed_bandwidth=w)}
+                  sched, check_kt * KNOT, fixed_speed=held_kt * KNOT, speed_bandwidth=w),
+              "loop shaping MF scheduled, with the speed loop": frozen_check(sched_mf, check_kt * KNOT,
+                                                                              speed_bandwidth=w)}
     target = (40.0 if smoke else 100.0) * KNOT
     profile = SpeedProfile(start=0.0, target=target, acceleration=2.0 if smoke else 1.0, hold=2.0 if smoke else 10.0)
     flights = {"scheduled": simulate_schedule(sched, profile),
-               "hover gains held": simulate_schedule(sched, profile, fixed_speed=0.0)}
+               "hover gains held": simulate_schedule(sched, profile, fixed_speed=0.0),
+               "loop shaping MF": simulate_schedule(sched_mf, profile)}
     return {"schedule": sched, "check_kt": check_kt, "checks": checks, "profile": profile, "flights": flights}
 
 
@@ -89,10 +98,12 @@ def tables(res: dict) -> list[str]:
               f"{'peak |phi-phi*|':>17}{'peak |psi|':>12}",
               f"{'':<20}{'[kt]':>15}{'[kt]':>16}{'[deg]':>19}{'[deg]':>17}{'[deg]':>12}"]
     for name, r in res["flights"].items():
+        psi = f"{np.degrees(r.peak_error('psi')):12.2f}" if "psi" in r.names else f"{'-':>12}"
         lines.append(f"{name:<20}{r.peak_speed_error / KNOT:15.2f}{r.final_speed_error / KNOT:16.2f}"
-                     f"{np.degrees(r.peak_error('theta')):19.2f}{np.degrees(r.peak_error('phi')):17.2f}"
-                     f"{np.degrees(r.peak_error('psi')):12.2f}")
-    lines += ["", "theta - theta* includes the speed loop's pitch command (0.2 rad/s / g per m/s of speed error)."]
+                     f"{np.degrees(r.peak_error('theta')):19.2f}{np.degrees(r.peak_error('phi')):17.2f}{psi}")
+    lines += ["", "theta - theta* includes the speed loop's pitch command (0.2 rad/s / g per m/s of speed error).",
+              "The loop-shaping schedule (model following, 8-state design model) holds no heading: psi is not fed",
+              "back (the yaw-rate damper only)."]
     return lines
 
 
@@ -100,7 +111,7 @@ def _stability_page(res: dict):
     import matplotlib.pyplot as plt
 
     fig, (ax, ax2) = plt.subplots(2, 1, figsize=A4, layout="constrained", height_ratios=(2, 1))
-    for (name, c), style in zip(res["checks"].items(), ("-o", "--s", ":^", "-.v")):
+    for (name, c), style in zip(res["checks"].items(), ("-o", "--s", ":^", "-.v", "-D")):
         ax.plot(res["check_kt"], c.max_real, style, label=name, ms=4)
     ax.axhline(0.0, color="k", lw=0.8)
     ax.set(xlabel="airspeed [kt]", ylabel="largest closed-loop real part [1/s]",
@@ -136,7 +147,7 @@ def _flight_page(res: dict):
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(4, 1, figsize=A4, layout="constrained", sharex=True)
-    styles = {"scheduled": "-", "hover gains held": "--"}
+    styles = {"scheduled": "-", "hover gains held": "--", "loop shaping MF": "-."}
     first = next(iter(res["flights"].values()))
     axes[0].plot(first.t, first.reference / KNOT, "k:", label="V_ref")
     for name, r in res["flights"].items():
@@ -145,9 +156,11 @@ def _flight_page(res: dict):
         j = r.names.index("theta")
         axes[1].plot(r.t, np.degrees(r.states[:, j]), ls, label=f"θ, {name}")
         axes[2].plot(r.t, np.degrees(r.states[:, r.names.index("phi")]), ls, label=f"φ, {name}")
-        axes[2].plot(r.t, np.degrees(r.states[:, r.names.index("psi")]), ls, lw=0.8, label=f"ψ, {name}")
+        if "psi" in r.names:
+            axes[2].plot(r.t, np.degrees(r.states[:, r.names.index("psi")]), ls, lw=0.8, label=f"ψ, {name}")
         for i, u in enumerate(r.inputs):
-            axes[3].plot(r.t, np.degrees(r.controls[:, i]), ls, lw=1.0, label=f"{u}" if name == "scheduled" else None)
+            axes[3].plot(r.t, np.degrees(r.controls[:, i]), ls, lw=1.0, color=f"C{i}",
+                         label=f"{u}" if name == "scheduled" else None)
     axes[1].plot(first.t, np.degrees(first.scheduled_states[:, first.names.index("theta")]), "k:", lw=0.8,
                  label="θ*(V), scheduled trim")
     labels = ("airspeed [kt]", "pitch attitude [deg]", "roll attitude, heading [deg]", "controls [deg]")
@@ -158,7 +171,8 @@ def _flight_page(res: dict):
     axes[-1].set_xlabel("time [s]")
     p = res["profile"]
     fig.suptitle(f"Nonlinear UH-60A, hover to {p.target / KNOT:.0f} kt and back ({p.acceleration:g} m/s²)\n"
-                 "scheduled gains (solid) against the hover gains held (dashed)", fontsize=11)
+                 "scheduled LQR (solid), the hover LQR gains held (dashed), scheduled loop shaping with model "
+                 "following (dash-dot)", fontsize=11)
     return fig
 
 

@@ -91,7 +91,7 @@ def test_bad_arguments(uh60a_model, schedule):
         schedule_designs("uh60a", [0.0, 10.0])
     with pytest.raises(AnalysisTypeError, match="design must be a callable"):
         schedule_designs(uh60a_model, [0.0, 10.0], design=3)
-    with pytest.raises(AnalysisError, match="not an LQR Design"):
+    with pytest.raises(AnalysisError, match="neither an LQR Design"):
         schedule_designs(uh60a_model, [0.0, 10.0], design=lambda red: None)
     integrals = iter([("phi", "theta"), ("phi",)])  # the second speed's design tracks less
     with pytest.raises(AnalysisError, match="other states"):
@@ -109,3 +109,45 @@ def test_bad_arguments(uh60a_model, schedule):
     with pytest.raises(AnalysisError, match="fixed_speed"):
         frozen_check(schedule, [5.0], fixed_speed=-2.0)
     assert isinstance(schedule, ScheduledDesign)
+
+
+@pytest.fixture(scope="module")
+def loop_shaping_schedule(uh60a_model):
+    """The model-following loop-shaping design at 0, 20 and 40 kt."""
+    from helidyn.analysis.loop_shaping import design_loop_shaping
+
+    return schedule_designs(uh60a_model, np.array([0.0, 20.0, 40.0]) * KNOT, keep="rigid_body",
+                            design=lambda red: design_loop_shaping(red, model_following=True))
+
+
+def test_scheduled_loop_shaping_controller_is_each_design_at_its_speed_and_linear_between(loop_shaping_schedule):
+    """The controllers' matrices interpolate entry by entry; at a design speed the
+    interpolated controller is that design's, state for state."""
+    sched = loop_shaping_schedule
+    for i, V in enumerate(sched.speeds):
+        c = sched.design_at(V, sched.designs[i].plant).controller
+        for x in "ABCD":
+            assert np.array_equal(np.asarray(getattr(c, x)), np.asarray(getattr(sched.designs[i].controller, x)))
+    mid = 0.5 * (sched.speeds[1] + sched.speeds[2])
+    A = sched.controller_matrices(mid)[0]
+    assert np.allclose(A, 0.5 * (np.asarray(sched.designs[1].controller.A) + np.asarray(sched.designs[2].controller.A)))
+
+
+def test_scheduled_loop_shaping_is_stable_frozen_between_20_and_40_kt(loop_shaping_schedule):
+    """Frozen-parameter stability at 30 kt on the full 61-state model with the
+    manoeuvre's speed loop (measured −0.0209 1/s). Between hover and 20 kt it is not:
+    +0.0009 1/s at 10 kt (a time to double of 13 min), the interpolated feedforward's
+    own root, where the hover design's feedforward holds r at zero and the 20 kt one
+    carries it (`loop_shaping.FEEDFORWARD_STATES`)."""
+    check = frozen_check(loop_shaping_schedule, np.array([30.0]) * KNOT, speed_bandwidth=SPEED_BANDWIDTH)
+    assert check.stable, check.max_real
+
+
+def test_scheduled_loop_shaping_holds_the_nonlinear_trim_at_a_design_speed(loop_shaping_schedule):
+    """As the LQR schedule: 3 s at 20 kt on the nonlinear model, airspeed within
+    0.05 m/s and attitudes within 0.1 deg of the trim."""
+    V = float(loop_shaping_schedule.speeds[1])
+    res = simulate_schedule(loop_shaping_schedule, SpeedProfile(start=V, target=V, acceleration=1.0, hold=1.0))
+    assert res.peak_speed_error < 0.05
+    for name in ("phi", "theta"):
+        assert np.degrees(res.peak_error(name)) < 0.1, name

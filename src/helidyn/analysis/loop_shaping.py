@@ -411,7 +411,8 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
     n, m = B.shape
     ii = {s: k for k, s in enumerate(inputs)}
     K_in, ku = _inner_gains(lin, A, B, ii, yaw_bandwidth, heave_bandwidth, speed_zero)
-    meas = [s for s in ("phi", "theta", "r", "w", "u") if np.any(K_in[:, S.index(s)]) or s in tracked]
+    loops = {"r": "theta_t", "w": "theta_0", "u": "theta_0"}  # state fed back: through which control
+    meas = [s for s in ("phi", "theta", "r", "w", "u") if s in tracked or loops.get(s) in ii]
     cyc = [ii["theta_1c"], ii["theta_1s"]]
     Cy = np.eye(n)[[S.index(s) for s in tracked]]
     Aa, Ba = A - B @ K_in, B[:, cyc]

@@ -26,6 +26,19 @@ and the deceleration nose up while the inner loops hold the commanded attitude. 
 attitude-hold designs alone leave the speed mode nearly neutral (−0.009 to −0.02 1/s
 on the UH-60A), so that `frozen_check` takes the same speed loop when asked.
 
+The designs may also be dynamic controllers whose states mean the same at every speed:
+the model-following H∞ loop-shaping design (`design_loop_shaping(reduced,
+model_following=True)`, on the 8-state model, ``keep="rigid_body"``), whose states are
+the reference model's, the design model's u, w, v, r along the reference, the observer
+of the shaped plant and the weight W1's (`helidyn.analysis.loop_shaping`, module notes
+step 6). Every design's controller (A_c, B_c, C_c, D_c), inputs [r; x − x*], outputs
+u − u*, is then interpolated entry by entry:
+
+    ẋ_c = A_c(V) x_c + B_c(V) [r; x − x*(V)],   u = u*(V) + C_c(V) x_c + D_c(V) [r; x − x*(V)],
+
+which for the LQR (x_c = z, A_c = 0, B_c = [I, −C_i], C_c = −K_z, D_c = [0, −K_x]) is
+the law above.
+
 Two checks, beyond each design's own margins:
 
 - `frozen_check`: the interpolated gains at speeds between the design speeds, closed
@@ -38,6 +51,7 @@ Two checks, beyond each design's own margins:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -47,6 +61,7 @@ from .._checks import count as _count, positive as _positive, real as _real
 from ..errors import AnalysisError, AnalysisTypeError, SynthesisError
 from ..units import STANDARD_GRAVITY as _G
 from .design import Design, close_loop
+from .design_metrics import slowest_root
 
 __all__ = ["ScheduledDesign", "schedule_designs", "FrozenCheck", "frozen_check", "SpeedProfile",
            "ScheduledResponse", "simulate_schedule", "SPEED_BANDWIDTH"]
@@ -68,7 +83,11 @@ class ScheduledDesign:
     trims : tuple of TrimResult
         The trim at each speed (same model).
     gains : ndarray, shape (n_s, m, n + n_i)
-        u = −K [x − x*; z] at each speed ([rad] per state unit and per rad s).
+        LQR: u = −K [x − x*; z] at each speed ([rad] per state unit and per rad s);
+        shape (n_s, m, 0) for dynamic controllers.
+    controllers : tuple of ndarray
+        (A_c, B_c, C_c, D_c) of each design's controller, stacked over the speeds, shapes
+        (n_s, n_c, n_c), (n_s, n_c, n_r + n), (n_s, m, n_c), (n_s, m, n_r + n).
     trim_states : ndarray, shape (n_s, n)
         x* of the fed-back states at each speed (ψ = 0).
     trim_controls : ndarray, shape (n_s, m)
@@ -81,6 +100,7 @@ class ScheduledDesign:
     gains: np.ndarray
     trim_states: np.ndarray
     trim_controls: np.ndarray
+    controllers: tuple = ()
 
     @property
     def feedback_states(self) -> tuple[str, ...]:
@@ -107,10 +127,22 @@ class ScheduledDesign:
         """(x*(V) (n,), u*(V) (m,)), linear in V between the design speeds, held beyond."""
         return _interpolate(self.speeds, self.trim_states, speed), _interpolate(self.speeds, self.trim_controls, speed)
 
+    def controller_matrices(self, speed: float) -> tuple[np.ndarray, ...]:
+        """(A_c, B_c, C_c, D_c)(V), linear in V between the design speeds, held beyond."""
+        return tuple(_interpolate(self.speeds, m, speed) for m in self.controllers)
+
     def design_at(self, speed: float, plant) -> Design:
-        """A `Design` whose controller has the interpolated gain K(V), on `plant` (the
+        """A `Design` whose controller is the one interpolated at V, on `plant` (the
         linear model it is evaluated with; only its state names are used here)."""
-        return _design_with_gain(self.designs[0], self.gain(speed), plant)
+        import control
+
+        template = self.designs[0]
+        if template.kind == "lqr":
+            return _design_with_gain(template, self.gain(speed), plant)
+        c = template.controller
+        return dataclasses.replace(template, controller=control.ss(*self.controller_matrices(speed),
+                                                                   inputs=c.input_labels, outputs=c.output_labels,
+                                                                   states=c.state_labels), plant=plant)
 
 
 def _interpolate(x: np.ndarray, values: np.ndarray, at: float) -> np.ndarray:
@@ -125,8 +157,6 @@ def _interpolate(x: np.ndarray, values: np.ndarray, at: float) -> np.ndarray:
 def _design_with_gain(template: Design, K: np.ndarray, plant) -> Design:
     """`template` with its state-feedback gain replaced by K (same states, integrals and
     inputs): the controller rebuilt, the closed loop left as the template's."""
-    import dataclasses
-
     from .lqr import _controller
 
     states = template.feedback_states
@@ -145,8 +175,11 @@ def schedule_designs(model, speeds, *, design=None, keep: str = "rigid_body_with
     speeds : sequence of float
         Design airspeeds [m/s], at least two, increasing, level flight.
     design : callable, optional
-        ReducedModel ↦ Design, an LQR design (`design_lqr`, any weights or integrals)
-        whose states, tracked outputs and inputs are the same at every speed. Default:
+        ReducedModel ↦ Design whose states, tracked outputs, inputs and controller
+        states are the same at every speed: an LQR design (`design_lqr`, any weights or
+        integrals) or the model-following loop-shaping design (`design_loop_shaping`
+        with ``model_following=True`` and the controller at full order; with
+        ``keep="rigid_body"``). Default:
         ``design_lqr(reduced, integral=("phi", "theta"))`` (Bryson's rule at every
         speed, the same rule, not the same numbers).
     keep : str
@@ -164,8 +197,8 @@ def schedule_designs(model, speeds, *, design=None, keep: str = "rigid_body_with
     ------
     AnalysisError
         If `speeds` is not an increasing sequence of at least two finite speeds ≥ 0, or
-        a design is not an LQR design or differs in states, tracked outputs or inputs
-        from the first.
+        a design is of neither kind or differs in states, tracked outputs, inputs or
+        controller states from the first.
     AnalysisTypeError
         If `model` is not a helidyn Model.
     TrimError
@@ -202,9 +235,10 @@ def schedule_designs(model, speeds, *, design=None, keep: str = "rigid_body_with
         trims.append(tr)
         x_trim.append(y[[L.index(s) for s in d.feedback_states]])
         u_trim.append(u[[list(L.inputs).index(s) for s in d.inputs]])
+    controllers = tuple(np.array([np.asarray(getattr(d.controller, x), float) for d in designs]) for x in "ABCD")
     return ScheduledDesign(speeds=speeds, designs=tuple(designs), trims=tuple(trims),
                            gains=np.array([d.K for d in designs]), trim_states=np.array(x_trim),
-                           trim_controls=np.array(u_trim))
+                           trim_controls=np.array(u_trim), controllers=controllers)
 
 
 def _check_speeds(speeds, *, schedule: bool) -> np.ndarray:
@@ -228,13 +262,22 @@ def _check_fixed_speed(fixed_speed) -> None:
 
 
 def _check_design(d, first, speed: float) -> None:
-    if not isinstance(d, Design) or d.kind != "lqr":
-        raise AnalysisError(f"the design at {speed:.4g} m/s is not an LQR Design (design_lqr): the schedule "
-                            "interpolates u = -K [x; z] with z the integrals of the tracked states")
-    if first is not None and (d.feedback_states, d.tracked, d.inputs, d.K.shape) != \
-            (first.feedback_states, first.tracked, first.inputs, first.K.shape):
-        raise AnalysisError(f"the design at {speed:.4g} m/s has other states, tracked outputs or inputs than the "
-                            "first; a schedule interpolates gains of one structure")
+    schedulable = isinstance(d, Design) and (d.kind == "lqr" or (
+        d.kind == "loop-shaping" and d.weights.get("model_following")
+        and d.weights["K_inf"]["A"].shape[0] == d.weights["K_inf_full_order"]))
+    if not schedulable:
+        raise AnalysisError(f"the design at {speed:.4g} m/s is neither an LQR Design (design_lqr) nor a full-order "
+                            "model-following loop-shaping design (design_loop_shaping(..., model_following=True)): "
+                            "the schedule interpolates controllers whose states mean the same at every speed")
+
+    def structure(x):
+        c = x.controller
+        return (x.kind, x.feedback_states, x.tracked, x.inputs, x.K.shape, tuple(c.state_labels),
+                tuple(c.input_labels))
+
+    if first is not None and structure(d) != structure(first):
+        raise AnalysisError(f"the design at {speed:.4g} m/s has other states, tracked outputs, inputs or controller "
+                            "states than the first; a schedule interpolates controllers of one structure")
 
 
 # ---------------------------------------------------------------------------- frozen check
@@ -248,7 +291,8 @@ class FrozenCheck:
         [m/s].
     max_real : ndarray, shape (n_c,)
         Largest real part of the closed-loop eigenvalues on the full linear model at
-        each speed [1/s] (< 0: stable).
+        each speed [1/s] (< 0: stable), the heading's zero left out where the design
+        does not feed it back (`design_metrics.slowest_root`).
     open_loop_max_real : ndarray, shape (n_c,)
         The same of the full model without the controller [1/s].
     """
@@ -299,19 +343,21 @@ def frozen_check(scheduled: ScheduledDesign, speeds, *, fixed_speed: float | Non
         full = linearize(model, trim(model, FlightCondition(speed=float(V))), azimuths=azimuths, compare=False)
         d = scheduled.design_at(V if fixed_speed is None else fixed_speed, full)
         controller = _with_speed_loop(d.controller, k_v) if k_v else d.controller
-        closed.append(float(np.max(close_loop(full, controller, d.inputs).poles().real)))
+        closed.append(slowest_root(close_loop(full, controller, d.inputs).poles()))
         open_.append(float(np.max(np.linalg.eigvals(full.A).real)))
     return FrozenCheck(speeds=speeds, max_real=np.array(closed), open_loop_max_real=np.array(open_))
 
 
 def _with_speed_loop(controller, k_v: float):
-    """The attitude-hold controller with θ_cmd = k_V u added to its pitch integrator
-    (ż_θ = θ_cmd + k_V u − θ), the commands kept as inputs."""
+    """The attitude-hold controller with θ_cmd = k_V u added to its pitch command (for the
+    LQR: ż_θ = θ_cmd + k_V u − θ), the commands kept as inputs."""
     import control
 
-    B = np.array(controller.B, dtype=float)
-    B[controller.state_labels.index("int_theta"), controller.input_labels.index("u")] += k_v
-    return control.ss(controller.A, B, controller.C, controller.D, inputs=controller.input_labels,
+    B, D = np.array(controller.B, dtype=float), np.array(controller.D, dtype=float)
+    ju, jc = controller.input_labels.index("u"), controller.input_labels.index("theta_cmd")
+    B[:, ju] += k_v * B[:, jc]
+    D[:, ju] += k_v * D[:, jc]
+    return control.ss(controller.A, B, controller.C, D, inputs=controller.input_labels,
                       outputs=controller.output_labels, states=controller.state_labels)
 
 
@@ -481,20 +527,21 @@ def simulate_schedule(scheduled: ScheduledDesign, profile: SpeedProfile, *, fixe
     iv = [L.index("u"), L.index("v"), L.index("w")]
     iu, ju = L.index("u"), scheduled.feedback_states.index("u")
     pitch = scheduled.tracked.index("theta")
-    ns, n = L.n_states, len(im)
+    ns = L.n_states
     y0, u_base = state_at(scheduled.trims[start], 0.0)
     u_base[4:] = 0.0  # control rates held at zero
+    n_c = scheduled.controllers[0].shape[1]
 
     def law(t, y, z):
         V = float(np.linalg.norm(y[iv]))
-        K = scheduled.gain(V if fixed_speed is None else fixed_speed)
+        Ac, Bc, Cc, Dc = scheduled.controller_matrices(V if fixed_speed is None else fixed_speed)
         xs, us = scheduled.trim_point(V)
-        e = y[im] - xs
         r = np.zeros(len(it))
         r[pitch] = k_v * (y[iu] - scheduled.trim_point(profile(t))[0][ju])
+        w = np.concatenate([r, y[im] - xs])
         u = u_base.copy()
-        u[ic] = us - K[:, :n] @ e - K[:, n:] @ z
-        return u, r - e[it], xs
+        u[ic] = us + Cc @ z + Dc @ w
+        return u, Ac @ z + Bc @ w, xs
 
     def f(t, x):
         y, z = x[:ns], x[ns:]
@@ -508,7 +555,7 @@ def simulate_schedule(scheduled: ScheduledDesign, profile: SpeedProfile, *, fixe
     h = 2 * math.pi / model.omega / steps_per_rev
     steps = max(1, int(math.ceil(profile.duration / h - 1e-9)))
     t = np.linspace(0.0, profile.duration, steps + 1)
-    sol = _rk4(f, float(profile.duration), np.concatenate([y0, np.zeros(len(it))]), h, t)
+    sol = _rk4(f, float(profile.duration), np.concatenate([y0, np.zeros(n_c)]), h, t)
     if not sol.success:
         raise SynthesisError(f"the scheduled closed loop diverged at t = {sol.t[-1]:.3g} s "
                              f"(reference {profile(sol.t[-1]):.3g} m/s)")
