@@ -121,11 +121,11 @@ def designs(full, central=None):
     out = {}
     central_design = (("MF central model", lambda: design_loop_shaping(central, model_following=True)),) \
         if central is not None else ()
-    for name, build in central_design + (("loop shaping", lambda: design_loop_shaping(red)),
+    for name, build in (("loop shaping", lambda: design_loop_shaping(red)),
                         ("loop shaping 2-DOF", lambda: design_loop_shaping(red, degrees_of_freedom=2)),
                         ("loop shaping MF", lambda: design_loop_shaping(red, model_following=True)),
                         ("H-inf mixed sens.", lambda: design_hinf(red, method="slycot")),
-                        ("LQR", lambda: design_lqr(red9))):
+                        ("LQR", lambda: design_lqr(red9))) + central_design:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             try:
@@ -264,7 +264,8 @@ def figure(rows):
     ok = [(kt, name, r) for kt, name, r in rows if not isinstance(r, str)]
     speeds = sorted({kt for kt, _, _ in ok})
     names = list(dict.fromkeys(name for _, name, _ in ok))
-    fig, axes = plt.subplots(3, 1, figsize=A4)
+    free_wake = any("fw" in r for _, _, r in ok)
+    fig, axes = plt.subplots(4 if free_wake else 3, 1, figsize=A4)
     width = 0.8 / max(len(names), 1)
     x = np.arange(len(speeds))
     for i, name in enumerate(names):
@@ -275,11 +276,15 @@ def figure(rows):
         axes[1].bar(pos, get("on"), width, label=name)
         axes[2].bar(pos, get("gap"), width, label=f"{name}: ν-gap", alpha=0.45, color=f"C{i}")
         axes[2].plot(pos, get("b"), "o", color=f"C{i}", label=f"{name}: b_P,K")
+        if free_wake:
+            fw = [by_kt[kt]["fw"]["off"] if kt in by_kt and "fw" in by_kt[kt] else np.nan for kt in speeds]
+            axes[3].bar(pos, np.abs(fw), width, label=name)
     axes[0].axhline(OFF_AXIS_GOAL, color="k", ls="--", lw=1, label="goal 0.10")
     axes[0].set_yscale("log")
-    axes[0].set_ylim(0.02, 8.0)  # room for the legend above the bars
+    axes[0].set_ylim(0.005, 8.0)  # room for the legend above the bars
     axes[0].set_ylabel("|off-axis| / on-axis at 1 s")
-    axes[0].set_title("Decoupling: off-axis attitude after a step in the other axis (full 61-state model)",
+    axes[0].set_title("Decoupling: off-axis attitude after a step in the other axis (full 61-state model; no bar: "
+                      "unstable)",
                       fontsize=10)
     axes[1].set_ylabel("on-axis fraction at 1 s")
     axes[1].set_ylim(0.0, 1.0)
@@ -287,10 +292,16 @@ def figure(rows):
     axes[2].set_ylabel("ν-gap (bars), b_P,K (dots)")
     axes[2].set_ylim(0.0, 1.05)
     axes[2].set_title("Robustness to wake curvature (K_R = 1.5): stable on it if ν-gap < b_P,K", fontsize=10)
+    if free_wake:
+        axes[3].axhline(OFF_AXIS_GOAL, color="k", ls="--", lw=1)
+        axes[3].set_yscale("log")
+        axes[3].set_ylim(0.005, 8.0)
+        axes[3].set_ylabel("|off-axis| / on-axis at 1 s")
+        axes[3].set_title("Decoupling on the free-wake linear model (no bar: unstable on it)", fontsize=10)
     for ax in axes:
         ax.set_xticks(x, [f"{kt:g} kt" for kt in speeds])
         ax.grid(True, axis="y", alpha=0.3)
-    axes[0].legend(fontsize=7, ncol=5, loc="upper center")
+    axes[0].legend(fontsize=7, ncol=4, loc="upper center")
     axes[2].legend(fontsize=6, ncol=2, loc="upper left")
     fig.suptitle("UH-60A attitude designs per speed", fontsize=13, weight="bold")
     fig.tight_layout(rect=(0, 0, 1, 0.97))

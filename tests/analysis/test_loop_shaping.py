@@ -230,12 +230,19 @@ def test_two_dof_loop_shaping_at_80_kt_is_decoupled_and_exact_on_the_full_model(
 def test_two_dof_loop_shaping_on_the_nonlinear_model_at_80_kt(design_80_two_dof, uh60a_lin, uh60a_trims):
     """A 0.02 rad step in each axis around the nonlinear model (1 s): off-axis below 10 %
     of on-axis, as on the full linear model, and the two within 2 % of the on-axis peak."""
+    assert_decoupled_on_the_nonlinear_model(design_80_two_dof, uh60a_trims[80], uh60a_lin[80], least_on_axis=0.4)
+
+
+def assert_decoupled_on_the_nonlinear_model(design, trim_result, lin, *, least_on_axis: float):
+    """0.02 rad steps of φ_cmd and θ_cmd around the nonlinear model, 1 s: the on-axis
+    attitude at 1 s between `least_on_axis` and 1 of the command, the off-axis below
+    10 % of it, and the nonlinear response within 2 % (of its peak) of the linear."""
     from helidyn import simulate_closed_loop
 
     for on, off in (("phi", "theta"), ("theta", "phi")):
-        r = simulate_closed_loop(design_80_two_dof, uh60a_trims[80], uh60a_lin[80], {on: 0.02}, t_end=1.0)
+        r = simulate_closed_loop(design, trim_result, lin, {on: 0.02}, t_end=1.0)
         j, k = r.outputs.index(on), r.outputs.index(off)
-        assert 0.4 < r.nonlinear[-1, j] / 0.02 < 1.0
+        assert least_on_axis < r.nonlinear[-1, j] / 0.02 < 1.0
         assert abs(r.nonlinear[-1, k]) < 0.10 * abs(r.nonlinear[-1, j])
         assert r.difference(on) < 0.02
 
@@ -317,15 +324,10 @@ def test_model_following_loop_shaping_is_decoupled_in_hover_and_at_80_kt(designs
 def test_model_following_loop_shaping_on_the_nonlinear_model_in_hover(designs_model_following, uh60a_lin,
                                                                        uh60a_trims):
     """0.02 rad steps around the nonlinear model in hover (1 s): off-axis below 10 % of
-    on-axis, and nonlinear within 2 % of linear."""
-    from helidyn import simulate_closed_loop
-
-    for on, off in (("phi", "theta"), ("theta", "phi")):
-        r = simulate_closed_loop(designs_model_following[0], uh60a_trims[0], uh60a_lin[0], {on: 0.02}, t_end=1.0)
-        j, k = r.outputs.index(on), r.outputs.index(off)
-        assert 0.5 < r.nonlinear[-1, j] / 0.02 < 1.0
-        assert abs(r.nonlinear[-1, k]) < 0.10 * abs(r.nonlinear[-1, j])
-        assert r.difference(on) < 0.02
+    on-axis (measured 0.4 % after φ_cmd, 8.5 % after θ_cmd), and nonlinear within 2 % of
+    linear."""
+    assert_decoupled_on_the_nonlinear_model(designs_model_following[0], uh60a_trims[0], uh60a_lin[0],
+                                            least_on_axis=0.5)
 
 
 def test_model_following_rejects_bad_arguments(uh60a_lin):
