@@ -4,8 +4,9 @@ LQR attitude command / attitude hold (`design_lqr`, Bryson's rule at every speed
 the 9-state residualised model with the heading) every 20 kt from hover to 160 kt,
 gains and trim interpolated on airspeed (`helidyn.analysis.scheduling`), and beside it
 the model-following H∞ loop-shaping design (`design_loop_shaping(...,
-model_following=True)` on the 8-state model) scheduled on the same grid, its
-controller's matrices interpolated. Two checks:
+model_following=True)` on the 8-state model, its feedforward without the speed state,
+`SCHEDULED_FEEDFORWARD_STATES`) scheduled on the same grid, its controller's matrices
+interpolated. Two checks:
 
 - frozen-parameter stability every 10 kt on the full 61-state linear model, with the
   speed loop the manoeuvre flies (θ_cmd = (0.2 rad/s / g) δu): the scheduled gains,
@@ -31,7 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from helidyn import Model, load_aircraft
-from helidyn.analysis.loop_shaping import design_loop_shaping
+from helidyn.analysis.loop_shaping import SCHEDULED_FEEDFORWARD_STATES, design_loop_shaping
 from helidyn.analysis.scheduling import (SPEED_BANDWIDTH, SpeedProfile, frozen_check, schedule_designs,
                                          simulate_schedule)
 from helidyn.report.pdf import A4, text_page, write_pdf
@@ -51,7 +52,8 @@ def run(smoke: bool) -> dict:
     held_kt = design_kt[-1] if smoke else 80
     sched = schedule_designs(model, np.array(design_kt, float) * KNOT, progress=True)
     sched_mf = schedule_designs(model, np.array(design_kt, float) * KNOT, keep="rigid_body", progress=True,
-                                design=lambda red: design_loop_shaping(red, model_following=True))
+                                design=lambda red: design_loop_shaping(
+                                    red, model_following=True, feedforward_states=SCHEDULED_FEEDFORWARD_STATES))
     w = SPEED_BANDWIDTH
     checks = {f"scheduled ({_grid_label(design_kt)}), with the speed loop": frozen_check(
                   sched, check_kt * KNOT, speed_bandwidth=w),
@@ -171,7 +173,7 @@ def _flight_page(res: dict):
     axes[-1].set_xlabel("time [s]")
     p = res["profile"]
     fig.suptitle(f"Nonlinear UH-60A, hover to {p.target / KNOT:.0f} kt and back ({p.acceleration:g} m/s²)\n"
-                 "scheduled LQR (solid), the hover LQR gains held (dashed), scheduled loop shaping with model "
+                 "scheduled LQR (solid), the hover LQR gains held (dashed),\nscheduled loop shaping with model "
                  "following (dash-dot)", fontsize=11)
     return fig
 

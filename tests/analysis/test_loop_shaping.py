@@ -339,3 +339,6 @@ def test_model_following_rejects_bad_arguments(uh60a_lin):
         design_loop_shaping(red, degrees_of_freedom=2, model_following=True)
     with pytest.raises(AnalysisError, match="model_following must be"):
         design_loop_shaping(red, model_following="yes")
+    for bad in ("uwvr", [("u", "x")], [()], [("w", "w")]):
+        with pytest.raises(AnalysisError, match="feedforward_states"):
+            design_loop_shaping(red, model_following=True, feedforward_states=bad)

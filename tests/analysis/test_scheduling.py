@@ -113,11 +113,13 @@ def test_bad_arguments(uh60a_model, schedule):
 
 @pytest.fixture(scope="module")
 def loop_shaping_schedule(uh60a_model):
-    """The model-following loop-shaping design at 0, 20 and 40 kt."""
-    from helidyn.analysis.loop_shaping import design_loop_shaping
+    """The model-following loop-shaping design at 0, 20 and 40 kt, its feedforward
+    without the speed state (the trim schedule takes the speed change)."""
+    from helidyn.analysis.loop_shaping import SCHEDULED_FEEDFORWARD_STATES, design_loop_shaping
 
     return schedule_designs(uh60a_model, np.array([0.0, 20.0, 40.0]) * KNOT, keep="rigid_body",
-                            design=lambda red: design_loop_shaping(red, model_following=True))
+                            design=lambda red: design_loop_shaping(red, model_following=True,
+                                                                   feedforward_states=SCHEDULED_FEEDFORWARD_STATES))
 
 
 def test_scheduled_loop_shaping_controller_is_each_design_at_its_speed_and_linear_between(loop_shaping_schedule):
@@ -133,13 +135,14 @@ def test_scheduled_loop_shaping_controller_is_each_design_at_its_speed_and_linea
     assert np.allclose(A, 0.5 * (np.asarray(sched.designs[1].controller.A) + np.asarray(sched.designs[2].controller.A)))
 
 
-def test_scheduled_loop_shaping_is_stable_frozen_between_20_and_40_kt(loop_shaping_schedule):
-    """Frozen-parameter stability at 30 kt on the full 61-state model with the
-    manoeuvre's speed loop (measured −0.0209 1/s). Between hover and 20 kt it is not:
-    +0.0009 1/s at 10 kt (a time to double of 13 min), the interpolated feedforward's
-    own root, where the hover design's feedforward holds r at zero and the 20 kt one
-    carries it (`loop_shaping.FEEDFORWARD_STATES`)."""
-    check = frozen_check(loop_shaping_schedule, np.array([30.0]) * KNOT, speed_bandwidth=SPEED_BANDWIDTH)
+def test_scheduled_loop_shaping_is_stable_frozen_between_the_design_speeds(loop_shaping_schedule):
+    """Frozen-parameter stability at 10 and 30 kt on the full 61-state model with the
+    manoeuvre's speed loop (measured −0.0133 and −0.0211 1/s). With u carried in the
+    feedforward (the fixed-speed rule, `FEEDFORWARD_STATES`) the hover and 20 kt
+    designs carry different states and the interpolated feedforward has a root at
+    +0.0009 1/s at 10 kt."""
+    assert all(d.weights["feedforward_states"] == ("w", "v", "r") for d in loop_shaping_schedule.designs)
+    check = frozen_check(loop_shaping_schedule, np.array([10.0, 30.0]) * KNOT, speed_bandwidth=SPEED_BANDWIDTH)
     assert check.stable, check.max_real
 
 

@@ -102,7 +102,8 @@ from ..linearize import LinearModel
 from .design import Design, close_loop, frequency_response, loop_margins, plant_matrices
 from .reduction import PILOT_INPUTS
 
-__all__ = ["CROSSOVER", "RHO", "REFERENCE_DAMPING", "FEEDFORWARD_STATES", "ZERO_DYNAMICS_LIMIT",
+__all__ = ["CROSSOVER", "RHO", "REFERENCE_DAMPING", "FEEDFORWARD_STATES", "SCHEDULED_FEEDFORWARD_STATES",
+           "ZERO_DYNAMICS_LIMIT",
            "design_loop_shaping", "feedforward", "reference_model", "two_dof_plant",
            "ncf_controller", "ncf_margin", "observer_form", "align"]
 
@@ -117,6 +118,12 @@ RHO = 2.0
 #: notes, step 6), in the order tried: the first set whose zero dynamics are all left of
 #: `ZERO_DYNAMICS_LIMIT` is used.
 FEEDFORWARD_STATES = (("u", "w", "v", "r"), ("u", "w", "v"), ("w", "v"))
+
+#: The same for a controller scheduled on airspeed (`helidyn.analysis.scheduling`): the
+#: speed change an attitude command brings is the trim schedule's x*(V) there, so u is
+#: not carried (carried, it would integrate the whole manoeuvre's speed change as a
+#: perturbation of one linear model).
+SCHEDULED_FEEDFORWARD_STATES = (("w", "v", "r"), ("w", "v"))
 
 #: Slowest zero dynamics the feedforward accepts [1/s] (a time to halve of about 12 min).
 ZERO_DYNAMICS_LIMIT = -1e-3
@@ -317,7 +324,8 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
                         integral_ratio: float = 5.0, rolloff_ratio: float = 4.0, gamma_factor: float = 1.1,
                         order: int | None = None, yaw_bandwidth: float = 2.0, heave_bandwidth: float = 1.0,
                         speed_zero: float = -0.03, degrees_of_freedom: int = 1, rho: float = RHO,
-                        reference_damping: float = REFERENCE_DAMPING, model_following: bool = False) -> Design:
+                        reference_damping: float = REFERENCE_DAMPING, model_following: bool = False,
+                        feedforward_states=FEEDFORWARD_STATES) -> Design:
     """Glover–McFarlane H∞ loop-shaping attitude command / attitude hold.
 
     Parameters
@@ -360,6 +368,11 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
         With one degree of freedom: the command through the reference model and the
         design model's inverse (`feedforward`), the feedback on the error from the
         reference (module notes, step 6).
+    feedforward_states : sequence of tuple of str
+        The sets of states the model-following feedforward may keep besides p, q, φ,
+        θ, in the order tried (default `FEEDFORWARD_STATES`); each a subset of
+        (u, w, v, r). `SCHEDULED_FEEDFORWARD_STATES` for a controller scheduled on
+        airspeed.
 
     Returns
     -------
@@ -394,6 +407,11 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
         raise AnalysisError(f"degrees_of_freedom must be 1 or 2; got {degrees_of_freedom!r}")
     if model_following not in (True, False):
         raise AnalysisError(f"model_following must be True or False; got {model_following!r}")
+    candidates = tuple(tuple(c) for c in feedforward_states) if not isinstance(feedforward_states, str) else ()
+    if not candidates or not all(c and set(c) <= set(FEEDFORWARD_STATES[0]) and len(set(c)) == len(c)
+                                 for c in candidates):
+        raise AnalysisError(f"feedforward_states must be a sequence of sets of states from {FEEDFORWARD_STATES[0]}; "
+                            f"got {feedforward_states!r}")
     if model_following and degrees_of_freedom != 1:
         raise AnalysisError("model_following needs degrees_of_freedom=1 (it is itself the command's degree of "
                             "freedom)")
@@ -439,7 +457,7 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
         # v = K∞ y_att − K∞(0) r: the command enters after K∞'s dynamics (module notes, step 4)
         extra = {"gamma_factor": gamma_factor}
         if model_following:
-            ff, carried, zeros = _feedforward_by_rule(Aa, Ba, S, reference_model(wcs, reference_damping))
+            ff, carried, zeros = _feedforward_by_rule(Aa, Ba, S, reference_model(wcs, reference_damping), candidates)
             command = (np.zeros((AK.shape[0], len(tracked))), np.zeros((2, len(tracked))), ff)
             extra |= {"model_following": True, "reference_damping": reference_damping,
                       "feedforward": dict(zip("ABCD", ff)), "feedforward_states": carried,
@@ -621,11 +639,11 @@ def _controller(AK, BKr, BKy, CK, DKr, DKy, A1, B1, C1, W1out, K_in, states, mea
                       + [f"w1_{i}" for i in range(n1)])
 
 
-def _feedforward_by_rule(Aa, Bc, states, reference):
-    """`feedforward` with the first carried set of `FEEDFORWARD_STATES` whose zero
-    dynamics lie left of `ZERO_DYNAMICS_LIMIT`: (system, carried, zero dynamics)."""
+def _feedforward_by_rule(Aa, Bc, states, reference, candidates=FEEDFORWARD_STATES):
+    """`feedforward` with the first of the `candidates` (sets of carried states) whose
+    zero dynamics lie left of `ZERO_DYNAMICS_LIMIT`: (system, carried, zero dynamics)."""
     tried = []
-    for carried in FEEDFORWARD_STATES:
+    for carried in candidates:
         ff = feedforward(Aa, Bc, states, reference, carried)
         zeros = np.linalg.eigvals(ff[0][4:, 4:])
         if zeros.real.max() <= ZERO_DYNAMICS_LIMIT:
@@ -640,7 +658,10 @@ def _held_states_added(ff, carried):
     it does not carry added as held ones (`HELD_STATE_DECAY`), in that order."""
     A, B, C, D = ff
     every = FEEDFORWARD_STATES[0]
-    rows = list(range(4)) + [4 + every.index(s) for s in carried]
+    order = [every.index(s) for s in carried]  # carried states in the order of `every`
+    perm = np.argsort(order)
+    A, B, C = A[np.ix_(np.r_[0:4, 4 + perm], np.r_[0:4, 4 + perm])], B[np.r_[0:4, 4 + perm]], C[:, np.r_[0:4, 4 + perm]]
+    rows = list(range(4)) + [4 + k for k in sorted(order)]
     n = 4 + len(every)
     A2 = -HELD_STATE_DECAY * np.eye(n)
     A2[np.ix_(rows, rows)] = A
