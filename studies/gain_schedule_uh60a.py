@@ -190,7 +190,7 @@ def main(argv=None) -> int:
     print("\n".join(lines))
     write_pdf(os.fspath(out / "gain_schedule_uh60a.pdf"),
               [_stability_page(res), _gain_page(res), _flight_page(res),
-               text_page("UH-60A gain schedule: frozen checks and the nonlinear manoeuvre", lines, fontsize=8)])
+               text_page("UH-60A gain schedule: frozen checks, nonlinear manoeuvre", lines, fontsize=8)])
     return 0
 
 
