@@ -103,10 +103,21 @@ def design_metrics(design: Design, lin, *, attitudes=("phi", "theta"), command: 
                          on_axis_1s=float(min(on)), off_axis_1s=float(max(off)))
 
 
+def _fed_back(design: Design) -> list[int]:
+    """Indices of the controller's measurement inputs it uses (a nonzero column of B_k
+    or D_k): a signal it takes in with zero gain (e.g. the speed where the collective's
+    speed gain is 0) is not part of the loop."""
+    Kc = design.controller
+    B, D = np.asarray(Kc.B, float), np.asarray(Kc.D, float)
+    return [j for j, s in enumerate(Kc.input_labels) if not s.endswith("_cmd")
+            and (np.any(B[:, j]) or np.any(D[:, j]))]
+
+
 def _scaled_plant(design: Design, lin, *, leak: bool):
-    """P = D_o⁻¹ G D_i of `lin` from the design's controls to its measured signals."""
+    """P = D_o⁻¹ G D_i of `lin` from the design's controls to the measured signals its
+    feedback uses."""
     A, B = plant_matrices(lin, design.inputs)
-    meas = [s for s in design.controller.input_labels if not s.endswith("_cmd")]
+    meas = [design.controller.input_labels[j] for j in _fed_back(design)]
     missing = [s for s in meas if s not in lin.states]
     if missing:
         raise AnalysisError(f"lin lacks the measured states {missing}")
@@ -123,11 +134,11 @@ def generalized_margin(design: Design, lin=None) -> float:
     lin = design.plant if lin is None else lin
     P, Di, Doi = _scaled_plant(design, lin, leak=False)
     Kc = design.controller
-    ncmd = sum(1 for s in Kc.input_labels if s.endswith("_cmd"))
+    used = _fed_back(design)
     Ak, Bk, Ck, Dk = (np.asarray(x, float) for x in (Kc.A, Kc.B, Kc.C, Kc.D))
     Do = np.linalg.inv(Doi)
     Dii = np.linalg.inv(Di)
-    K = (Ak.reshape(Ak.shape[0], Ak.shape[0]), Bk[:, ncmd:] @ Do, Dii @ Ck, Dii @ Dk[:, ncmd:] @ Do)
+    K = (Ak.reshape(Ak.shape[0], Ak.shape[0]), Bk[:, used] @ Do, Dii @ Ck, Dii @ Dk[:, used] @ Do)
     return stability_margin(P, K)
 
 
