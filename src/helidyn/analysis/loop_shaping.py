@@ -86,9 +86,13 @@ damper on the pedal, heave damping and speed feedback on the collective):
    yaw damper and the feedback), whose zero dynamics are at −0.0045 1/s and slower.
    The rule: the first set of `FEEDFORWARD_STATES` (the states kept besides p, q, φ, θ;
    the others held at zero) whose zero dynamics lie left of
-   `ZERO_DYNAMICS_LIMIT`. W1 integrates the error, so y = y_ref = r in steady state: the
-   DC gain is exactly I with no prefilter, and ε is that of the feedback, as with one
-   degree of freedom.
+   `ZERO_DYNAMICS_LIMIT`. A controller scheduled on airspeed keeps u out
+   (`SCHEDULED_FEEDFORWARD_STATES`): there the trim schedule x*(V) takes the speed
+   change. The feedforward's states are the kept states themselves along the reference
+   (the states not kept are carried as held ones), and K∞ is taken in observer form, so
+   that every state of the controller means the same at every speed. W1 integrates the
+   error, so y = y_ref = r in steady state: the DC gain is exactly I with no prefilter,
+   and ε is that of the feedback, as with one degree of freedom.
 """
 
 from __future__ import annotations
@@ -447,14 +451,14 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
     Cs = np.hstack([Cy, np.zeros((2, n1))])
     gmin, X, Z = ncf_margin(As, Bs, Cs)
     if degrees_of_freedom == 1:
-        if model_following and order is None:  # observer form: its states estimate the shaped plant's (a schedule
-            H, F = observer_form(As, Bs, Cs, gamma_factor * gmin, X, Z)  # interpolates them across speeds)
+        if model_following and order is None:
+            # observer form: its states estimate the shaped plant's, so a schedule can interpolate them
+            H, F = observer_form(As, Bs, Cs, gamma_factor * gmin, X, Z)
             AK, BK, CK, DK = As + H @ Cs + Bs @ F, -H, F, np.zeros((Bs.shape[1], Cs.shape[0]))
         else:
             AK, BK, CK, DK = ncf_controller(As, Bs, Cs, gamma_factor * gmin, X, Z)
         full_order = AK.shape[0]
         AK, BK, CK, DK = _reduced((AK, BK, CK, DK), order)
-        # v = K∞ y_att − K∞(0) r: the command enters after K∞'s dynamics (module notes, step 4)
         extra = {"gamma_factor": gamma_factor}
         if model_following:
             ff, carried, zeros = _feedforward_by_rule(Aa, Ba, S, reference_model(wcs, reference_damping), candidates)
@@ -464,7 +468,7 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
                       "feedforward_zero_dynamics": zeros,
                       "rule": "fixed desired crossover per axis; W1 aligned and scaled on each speed's plant; "
                               "reference model at the crossovers, followed through the design model's inverse"}
-        else:
+        else:  # v = K∞ y_att − K∞(0) r: the command enters after K∞'s dynamics (module notes, step 4)
             K0 = DK - CK @ np.linalg.solve(AK, BK)
             command = (np.zeros((AK.shape[0], len(tracked))), -K0)
     else:

@@ -28,10 +28,11 @@ on the UH-60A), so that `frozen_check` takes the same speed loop when asked.
 
 The designs may also be dynamic controllers whose states mean the same at every speed:
 the model-following H∞ loop-shaping design (`design_loop_shaping(reduced,
-model_following=True)`, on the 8-state model, ``keep="rigid_body"``), whose states are
-the reference model's, the design model's u, w, v, r along the reference, the observer
-of the shaped plant and the weight W1's (`helidyn.analysis.loop_shaping`, module notes
-step 6). Every design's controller (A_c, B_c, C_c, D_c), inputs [r; x − x*], outputs
+model_following=True, feedforward_states=SCHEDULED_FEEDFORWARD_STATES)`, on the 8-state
+model, ``keep="rigid_body"``), whose states are the reference model's, the design
+model's w, v, r along the reference (u held: the trim schedule takes the speed change),
+the observer of the shaped plant and the weight W1's (`helidyn.analysis.loop_shaping`,
+module notes step 6). Every design's controller (A_c, B_c, C_c, D_c), inputs [r; x − x*], outputs
 u − u*, is then interpolated entry by entry:
 
     ẋ_c = A_c(V) x_c + B_c(V) [r; x − x*(V)],   u = u*(V) + C_c(V) x_c + D_c(V) [r; x − x*(V)],
