@@ -1584,10 +1584,10 @@ def _designs_page(r: _Results, ls: _LoopShaping):
     a_r.set_yscale("symlog", linthresh=0.01)
     a_r.axhline(0, color="k", lw=0.8)
     lo, hi = a_r.get_ylim()
-    a_r.set_ylim(lo * 3, max(hi, 0.01) * 300)  # two decades above the highest root for the legend
-    a_r.set_ylabel("slowest closed-loop root [1/s] (linear within ±0.01)", fontsize=8)
+    a_r.set_ylim(lo * 3, max(hi, 0.01) * 1e4)  # four decades above the highest root for the legend
+    a_r.set_ylabel("slowest closed-loop root [1/s]", fontsize=8)
     a_r.set_title("slowest root on the full model (bars), with wake curvature (▼);\nthe K_R model's own, open "
-                  "loop (–)", fontsize=8)
+                  "loop (–); scale linear within ±0.01", fontsize=8)
     a_r.legend(fontsize=7, loc="upper left", ncol=2)
     # --- the three designs' steps at the design speed
     s_mid = r.speeds_kt[ls.k_mid]
