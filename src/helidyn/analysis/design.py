@@ -168,9 +168,32 @@ def close_loop(lin: LinearModel, controller, inputs):
                                 check_unused=False)
 
 
-def frequency_response(sys, w: float) -> np.ndarray:
-    """G(jω) of a python-control system, shape (n_outputs, n_inputs); `w` [rad/s]."""
-    return np.asarray(sys(1j * w)).reshape(sys.noutputs, sys.ninputs)
+def frequency_response(sys, w) -> np.ndarray:
+    """G(jω) of a python-control system.
+
+    Parameters
+    ----------
+    sys : control.StateSpace or other python-control LTI system
+    w : float or ndarray, shape (n_w,)
+        [rad/s].
+
+    Returns
+    -------
+    ndarray, shape (n_outputs, n_inputs), or (n_w, n_outputs, n_inputs) for an array
+        A state-space system by stacked dense solves, C (jωI − A)⁻¹ B + D.
+    """
+    import control
+
+    w = np.asarray(w, dtype=float)
+    if isinstance(sys, control.StateSpace):
+        A, B, C, D = (np.asarray(x, float) for x in (sys.A, sys.B, sys.C, sys.D))
+        if not A.size:
+            return np.broadcast_to(D.astype(complex), w.shape + D.shape).copy()
+        M = 1j * w[..., None, None] * np.eye(A.shape[0]) - A
+        return C @ np.linalg.solve(M, np.broadcast_to(B, M.shape[:-1] + B.shape[1:])) + D
+    if w.ndim:
+        return np.stack([frequency_response(sys, wk) for wk in w])
+    return np.asarray(sys(1j * float(w))).reshape(sys.noutputs, sys.ninputs)
 
 
 def evaluate(design: Design, lin: LinearModel):
@@ -203,8 +226,9 @@ def loop_margins(loop, inputs, *, band=(1e-2, 1e3), points: int = 3000) -> LoopM
     Parameters
     ----------
     loop : callable
-        ω ↦ L(jω), the (m, m) loop transfer broken at the plant input (negative
-        feedback: u = −L u); ω [rad/s].
+        ω ↦ L(jω), the loop transfer broken at the plant input (negative feedback:
+        u = −L u), called once with the array of ω [rad/s], shape (n_w,), and
+        returning shape (n_w, m, m).
     inputs : sequence of str
         The m inputs, in the order of L's rows.
     band : (float, float)
@@ -218,7 +242,9 @@ def loop_margins(loop, inputs, *, band=(1e-2, 1e3), points: int = 3000) -> LoopM
     the margins are read off l_i(jω) on a log grid (crossings interpolated in log ω).
     """
     w = np.logspace(math.log10(band[0]), math.log10(band[1]), points)
-    Ls = np.array([loop(wk) for wk in w])
+    Ls = np.asarray(loop(w))
+    if Ls.shape[:1] != w.shape or Ls.ndim != 3:
+        raise ValueError(f"loop must return shape (n_w, m, m) for the {w.size} frequencies; got {Ls.shape}")
     m = Ls.shape[1]
     gm, pm, wc = np.full(m, np.inf), np.full(m, np.inf), np.full(m, np.nan)
     for i in range(m):

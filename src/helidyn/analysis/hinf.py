@@ -359,11 +359,11 @@ def _solve_lmi(prob: _Problem, states) -> _Solution:
     Di = prob.Di
     Kc = control.ss(KA, np.hstack([KBr, KBx]), Di @ Ksw, np.hstack([np.zeros((m, no)), Di @ Ksg]),
                     inputs=prob.cmd + list(states), outputs=prob.inputs)
-    eye_k, eye_n = np.eye(nw), np.eye(n)
+    Kx_sys = control.ss(KA, KBx, Di @ Ksw, Di @ Ksg)
+    G_sys = control.ss(prob.A, prob.B, np.eye(n), 0)
 
-    def loop(w):  # L = −K_x(jω) (jωI − A)⁻¹ B at the plant input
-        Kx = Di @ Ksw @ np.linalg.solve(1j * w * eye_k - KA, KBx) + Di @ Ksg
-        return -Kx @ np.linalg.solve(1j * w * eye_n - prob.A, prob.B)
+    def loop(w):  # L = −K_x(jω) (jωI − A)⁻¹ B at the plant input, ω of shape (n_w,)
+        return -frequency_response(Kx_sys, w) @ frequency_response(G_sys, w)
 
     return _Solution(claimed=claimed, gamma=gamma, controller=Kc, loop=loop, K=Di @ Ks, gamma_output_feedback=gof)
 

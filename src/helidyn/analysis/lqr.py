@@ -155,5 +155,7 @@ def _closed_loop(states, integral, inputs, Acl: np.ndarray, K: np.ndarray):
 
 
 def _state_feedback_loop(A, B, K, w):
-    """L(jω) = K (jωI − A)⁻¹ B, shape (m, m), loop broken at the plant input; ω [rad/s]."""
-    return K @ np.linalg.solve(1j * w * np.eye(A.shape[0]) - A, B)
+    """L(jω) = K (jωI − A)⁻¹ B, loop broken at the plant input; ω [rad/s], shape (n_w,)
+    (or a float); L shape (n_w, m, m) (or (m, m))."""
+    M = 1j * np.asarray(w, float)[..., None, None] * np.eye(A.shape[0]) - A
+    return K @ np.linalg.solve(M, np.broadcast_to(B, M.shape[:-1] + B.shape[1:]))
