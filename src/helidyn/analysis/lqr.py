@@ -15,7 +15,7 @@ from .._checks import names as _names, positive as _positive
 from ..errors import AnalysisError, AnalysisTypeError
 from ..linear_system import LinearSystem
 from ..linearize import LinearModel
-from .design import Design, loop_margins, plant_matrices
+from .design import Design, frequency_response, loop_margins, plant_matrices
 from .reduction import PILOT_INPUTS
 
 __all__ = ["design_lqr", "BRYSON", "LQR_CONTROL_SCALE"]
@@ -157,5 +157,6 @@ def _closed_loop(states, integral, inputs, Acl: np.ndarray, K: np.ndarray):
 def _state_feedback_loop(A, B, K, w):
     """L(jω) = K (jωI − A)⁻¹ B, loop broken at the plant input; ω [rad/s], shape (n_w,)
     (or a float); L shape (n_w, m, m) (or (m, m))."""
-    M = 1j * np.asarray(w, float)[..., None, None] * np.eye(A.shape[0]) - A
-    return K @ np.linalg.solve(M, np.broadcast_to(B, M.shape[:-1] + B.shape[1:]))
+    import control
+
+    return frequency_response(control.ss(A, B, K, 0), w)
