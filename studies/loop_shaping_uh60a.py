@@ -46,7 +46,7 @@ from helidyn import (FlightCondition, LinearModel, Model, design_hinf, design_lq
 from helidyn.analysis.design_metrics import design_metrics, design_nu_gap, generalized_margin
 from helidyn.analysis.loop_shaping import design_loop_shaping
 from helidyn.analysis.robustness import leak_integrators, nu_gap
-from helidyn.report.pdf import text_page, write_pdf
+from helidyn.report.pdf import GENHEL_WAKE_CURVATURE_LIMIT_KT, text_page, write_pdf
 from helidyn.units import KNOT
 from helidyn.wake import forward_flight_wake_options
 
@@ -96,11 +96,6 @@ def linear_models(speeds_kt, cache=None, *, free_wake=False, smoke=False):
                 lin.save(os.fspath(path))
             models[kt][kind] = lin
     return models
-
-
-#: Speeds up to which GenHel's UH-60A holds K_R = 1.5 [kt] (J-GenHel H60_constants.jl,
-#: KRsched): the inflow models a design must be robust to include the K_R model there.
-K_R_SPEED_LIMIT = 20.0
 
 
 def central_model(reduced):
@@ -163,7 +158,7 @@ def run(speeds_kt, cache=None, *, free_wake=False, smoke=False):
         red9_kr = reduce(full_kr, keep="rigid_body_with_heading")
         central = None
         if "fw" in lins:  # every inflow model of this speed: dynamic inflow, the free wake, K_R where GenHel has it
-            models = [full, lins["fw"]] + ([full_kr] if kt <= K_R_SPEED_LIMIT else [])
+            models = [full, lins["fw"]] + ([full_kr] if kt <= GENHEL_WAKE_CURVATURE_LIMIT_KT else [])
             central = central_model([reduce(m) for m in models])
         for name, d in designs(full, central).items():
             if isinstance(d, str):
