@@ -149,9 +149,11 @@ class ScheduledDesign:
 def _interpolate(x: np.ndarray, values: np.ndarray, at: float) -> np.ndarray:
     """Linear interpolation of values (n_s, ...) on the increasing x (n_s ≥ 2,) at
     `at`, held constant outside [x_0, x_last]."""
-    at = min(max(float(at), float(x[0])), float(x[-1]))
-    i = int(np.clip(np.searchsorted(x, at, side="right") - 1, 0, x.size - 2))
-    t = (at - x[i]) / (x[i + 1] - x[i])
+    lo, hi = float(x[0]), float(x[-1])
+    at = min(max(float(at), lo), hi)
+    # scalar index arithmetic: called several times per RK4 stage of `simulate_schedule`
+    i = min(max(int(x.searchsorted(at, side="right")) - 1, 0), x.size - 2)
+    t = (at - float(x[i])) / (float(x[i + 1]) - float(x[i]))
     return (1.0 - t) * values[i] + t * values[i + 1]
 
 
@@ -532,13 +534,15 @@ def simulate_schedule(scheduled: ScheduledDesign, profile: SpeedProfile, *, fixe
     y0, u_base = state_at(scheduled.trims[start], 0.0)
     u_base[4:] = 0.0  # control rates held at zero
     n_c = scheduled.controllers[0].shape[1]
+    speeds, u_star = scheduled.speeds, scheduled.trim_states[:, ju]
+    held = scheduled.controller_matrices(fixed_speed) if fixed_speed is not None else None
 
     def law(t, y, z):
         V = float(np.linalg.norm(y[iv]))
-        Ac, Bc, Cc, Dc = scheduled.controller_matrices(V if fixed_speed is None else fixed_speed)
+        Ac, Bc, Cc, Dc = held or scheduled.controller_matrices(V)
         xs, us = scheduled.trim_point(V)
         r = np.zeros(len(it))
-        r[pitch] = k_v * (y[iu] - scheduled.trim_point(profile(t))[0][ju])
+        r[pitch] = k_v * (y[iu] - float(_interpolate(speeds, u_star, profile(t))))
         w = np.concatenate([r, y[im] - xs])
         u = u_base.copy()
         u[ic] = us + Cc @ z + Dc @ w
