@@ -117,8 +117,13 @@ def test_loop_shaping_pages_are_drawn_within_the_page():
                         "crossover": {"phi": 2.5, "theta": 2.0}}
                        if name == "loop shaping" else {})
             d = SimpleNamespace(weights=weights, margins=margins, inputs=inputs)
-            designs[s, name] = _AttitudeDesign(design=d, metrics=DesignMetrics(-0.05, 1e-9, 0.8, 0.12),
-                                               slowest_kr=-0.04, b=0.35, gap=0.2 if s else np.nan)
+            others = {"K_R": DesignMetrics(-0.04 if s < 80 else 10.7, 1e-9, 0.8, 0.3 if s < 80 else np.nan)}
+            gaps = {"K_R": 0.2} if s else {}
+            if s in (0.0, 80.0):  # the free-wake speeds
+                others["free wake"] = DesignMetrics(-0.002 if name != "LQR" else 0.01, 1e-9, 0.8, 0.09)
+                gaps["free wake"] = 0.07
+            designs[s, name] = _AttitudeDesign(design=d, metrics=DesignMetrics(-0.05, 1e-9, 0.8, 0.12), b=0.35,
+                                               others=others, gaps=gaps)
             steps[s, name] = {"phi": step, "theta": step[:, ::-1]}
     designs[120.0, "LQR"] = _AttitudeDesign(design="the Riccati equation has no solution")
     sigma = {s: (w, np.stack([1 / w, 0.1 / w], 1), np.stack([3 / w, 0.3 / w], 1), np.stack([2 / w, 1 / w], 1))
@@ -126,13 +131,51 @@ def test_loop_shaping_pages_are_drawn_within_the_page():
     nonlinear = {"phi": (t[:31], step[:31]), "theta": "the nonlinear closed loop diverged at t = 0.4 s"}
     ls = _LoopShaping(designs=designs, sigma=sigma, t=t, steps=steps, nonlinear_steps=nonlinear, k_mid=2,
                       kr_speeds=speeds[1:],
-                      note="wake-curvature models (K_R = 1.5) at 40, 80, 120 kt", elapsed=3.0)
+                      note="wake-curvature models (K_R = 1.5) at 40, 80, 120 kt", elapsed=3.0,
+                      kr_open_loop={40.0: 0.1, 80.0: 10.7, 120.0: 4.9})
     r = SimpleNamespace(ac=SimpleNamespace(name="test"), speeds_kt=speeds, lins=[SimpleNamespace(A=np.eye(61))],
                         loop_shaping=ls)
     pages = _loop_shaping_pages(r)
-    assert len(pages) == 2
+    assert len(pages) == 3  # loops and steps; the designs compared; the designs on every inflow model
     for fig in pages:
         _check_page(fig)
+    assert "free wake" in " ".join(t.get_text() for t in pages[2].findobj(matplotlib.text.Text))
+    plt.close("all")
+
+
+def _made_up_schedule(failed: bool):
+    """A ScheduleResults of made-up numbers (or of failure messages)."""
+    import numpy as np
+
+    from helidyn.analysis.scheduling import FrozenCheck, ScheduledResponse, SpeedProfile
+    from helidyn.report.schedule import CHECK_KT, DESIGN_KT, ScheduleResults
+
+    profile = SpeedProfile(start=0.0, target=51.4, acceleration=1.0, hold=10.0)
+    if failed:
+        return ScheduleResults(DESIGN_KT, "the frozen check failed: no trim at 110 kt",
+                               "the flight failed: the scheduled closed loop diverged at t = 50 s", profile, 1.0)
+    kt = np.array(CHECK_KT)
+    frozen = FrozenCheck(speeds=kt * 0.5144, max_real=-0.001 - 0.0004 * kt, open_loop_max_real=0.2 - 0.001 * kt)
+    t = np.linspace(0.0, profile.duration, 400)
+    V = np.array([profile(tk) for tk in t])
+    states = np.stack([V, 0.05 * np.sin(t / 9.0), 0.01 * np.cos(t / 5.0)], axis=1)
+    flight = ScheduledResponse(t=t, reference=V, airspeed=V + 0.5 * np.sin(t / 20.0), states=states,
+                               scheduled_states=states * [1.0, 0.5, 0.2], controls=np.outer(1 + t / 500, [0.28, 0.01,
+                                                                                                        -0.03, 0.4]),
+                               names=("u", "theta", "phi"), inputs=("theta_0", "theta_1c", "theta_1s", "theta_t"))
+    return ScheduleResults(DESIGN_KT, frozen, flight, profile, 40.0)
+
+
+@pytest.mark.parametrize("failed", [False, True])
+def test_schedule_page_is_drawn_within_the_page(failed):
+    """The gain-schedule page on made-up results, and with the check and the flight
+    failed (their messages shown): within the page, no small type."""
+    from helidyn.report.schedule import schedule_page
+
+    fig = schedule_page("test", _made_up_schedule(failed))
+    _check_page(fig)
+    text = " ".join(t.get_text() for t in fig.findobj(matplotlib.text.Text))
+    assert ("diverged at t = 50 s" in text) == failed and ("peak |V − V_ref|" in text) != failed
     plt.close("all")
 
 
@@ -156,14 +199,17 @@ def test_loop_shaping_analysis_at_80_kt(uh60a_aircraft, uh60a_trims, uh60a_lin, 
     monkeypatch.setattr(synthesis, "design_hinf", no_hinf)
     lin = uh60a_lin[80]
     lqr = SimpleNamespace(design=synthesis.design_lqr(reduce(lin, keep="rigid_body_with_heading")))
+    # the dynamic-inflow model itself stands in for the free-wake one: its ν-gap must be 0
+    # and every design's measures on it those on dynamic inflow
     ls = _loop_shaping(uh60a_aircraft, (80.0,), [uh60a_trims[80]], [lin], 0, lqr, "no H-infinity design",
-                       "dynamic", 0.0)
+                       "dynamic", 0.0, free_wake={80.0: lin})
     assert ls.designs[80.0, "H∞ mixed sensitivity"].design == "not computed in this test"
     assert ls.kr_speeds == (80.0,) and np.isfinite(ls.kr_open_loop[80.0])
     for name in ("loop shaping", "LQR"):
         row = ls.designs[80.0, name]
         assert 0.0 < row.b < 1.0 and 0.0 <= row.gap <= 1.0 and np.isfinite(row.slowest_kr)
         assert row.metrics.slowest_root < 0.0
+        assert row.gaps["free wake"] < 1e-6 and row.others["free wake"] == row.metrics
     eps = ls.designs[80.0, "loop shaping"].design.weights["epsilon"]
     assert 0.25 < eps < 0.5
     w, sg, sgs, sl = ls.sigma[80.0]

@@ -18,16 +18,23 @@ function computes each analysis (`_analyse` calls them in turn) and one draws ea
 10. H∞ loop shaping (Glover–McFarlane) at each speed: singular values of the plant G,
     the shaped plant Gs = W2 G W1 and the loop Gs K∞, ε, the steps on the full model;
 11. the attitude designs compared at each speed (loop shaping with one and with two
-    degrees of freedom, H∞ mixed sensitivity, LQR): margins table, b_{P,K} against the
-    ν-gap to the model with Keller's wake curvature (`WAKE_CURVATURE`, one more trim
-    and linearization per speed), slowest roots, steps at the design speed;
-12. ADS-33E-PRF bandwidth and phase delay of the bare airframe;
-13. validation, in the Bo105's report only: its rigid-body eigenvalues against
+    degrees of freedom, model following, H∞ mixed sensitivity, LQR): margins table,
+    b_{P,K} against the ν-gap to the model with Keller's wake curvature
+    (`WAKE_CURVATURE`, one more trim and linearization per speed), slowest roots, steps
+    at the design speed;
+12. the same designs on every inflow model (dynamic inflow, wake curvature, the free
+    wake of page 17) where there is a free-wake model: off-axis ratios, slowest roots,
+    b_{P,K} against the ν-gap to each;
+13. the model-following loop-shaping design scheduled over airspeed
+    (`helidyn.report.schedule`): frozen-parameter check, hover → 100 kt → hover on
+    the nonlinear model (airspeed, attitude errors, controls);
+14. ADS-33E-PRF bandwidth and phase delay of the bare airframe;
+15. validation, in the Bo105's report only: its rigid-body eigenvalues against
     Padfield's Helisim (hover, 80 kt); in the UH-60A's only: trims against Sikorsky's
     GenHel and Xu, Zw, Mq against Hilbert;
-14. inflow: Pitt–Peters against the free-vortex wake on the same trims (hover and the
+16. inflow: Pitt–Peters against the free-vortex wake on the same trims (hover and the
     speed nearest μ = 0.2, Δψ = 15°, 3 turns, circulation loop on);
-15. linear models with the free wake (hover and near 80 kt) against the dynamic-inflow
+17. linear models with the free wake (hover and near 80 kt) against the dynamic-inflow
     ones: eigenvalue map, on-axis Bode plots overlaid, off-axis ratios, and the LQR
     design closed around the free-wake model.
 
@@ -46,6 +53,8 @@ import numpy as np
 
 from ..errors import ReportError
 from ..units import INCH, KNOT, POUND
+from .layout import A4, MIN_FONTSIZE, _frequency_axis, _page, _suptitle, _wrap, text_page
+from .schedule import schedule_analysis, schedule_page
 
 __all__ = ["ReportResult", "build_report", "write_pdf", "text_page", "contents", "outside_page", "small_type"]
 
@@ -84,53 +93,6 @@ def _versions() -> str:
         except PackageNotFoundError:
             out.append(f"{pkg} (not installed)")
     return ", ".join(out)
-
-
-#: Page size of every page [in]: A4 portrait.
-A4 = (8.27, 11.69)
-
-#: Smallest type on a page [pt] (at print size, A4).
-MIN_FONTSIZE = 7.0
-
-
-def text_page(title: str, lines, *, fontsize: float = 8.0):
-    """An A4 page of monospaced text (tables), as a matplotlib figure."""
-    import matplotlib.pyplot as plt
-
-    fig = plt.figure(figsize=A4)
-    fig.text(0.06, 0.96, title, fontsize=14, weight="bold", va="top")
-    fig.text(0.06, 0.92, "\n".join(lines), fontsize=fontsize, family="monospace", va="top")
-    return fig
-
-
-def _wrap(text: str, fontsize: float, *, width_in: float = A4[0] - 0.9) -> str:
-    """`text` with each of its lines wrapped to fit `width_in` [in] of a page at
-    `fontsize` [pt] (proportional type, about 0.55 em a character)."""
-    import textwrap
-
-    chars = max(20, int(width_in * 72.0 / (0.55 * fontsize)))
-    return "\n".join(textwrap.fill(line, chars) if line else "" for line in text.split("\n"))
-
-
-def _page(nrows: int = 1, ncols: int = 1, **kwargs):
-    """An A4 portrait page of axes laid out by matplotlib's constrained layout (titles,
-    labels and legends kept inside the page)."""
-    import matplotlib.pyplot as plt
-
-    return plt.subplots(nrows, ncols, figsize=A4, layout="constrained", **kwargs)
-
-
-def _frequency_axis(ax):
-    """Minor ticks of a logarithmic frequency axis at 2 and 5 of each decade (fewer ticks
-    for the layout to measure than matplotlib's 2 to 9)."""
-    from matplotlib.ticker import LogLocator
-
-    ax.xaxis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
-
-
-def _suptitle(fig, text: str, fontsize: float = 11.0):
-    """The page title, wrapped to the page width."""
-    return fig.suptitle(_wrap(text, fontsize), fontsize=fontsize)
 
 
 def outside_page(fig, *, tolerance: float = 1.0) -> list:
@@ -295,7 +257,8 @@ def build_report(aircraft: str = "uh60a", *, speeds_kt=(0.0, 40.0, 80.0, 120.0),
     from ..files import check_output_path
 
     check_output_path(out, suffixes=(".pdf",), name="out", create_folder=True)  # before minutes of work
-    steps = ["model"] + [f"trim and linearize {s:g} kt" for s in speeds_kt] + ["responses", "control", "pages"]
+    steps = (["model"] + [f"trim and linearize {s:g} kt" for s in speeds_kt]
+             + ["responses", "control", "schedule", "pages"])
     bar = tqdm(total=len(steps), desc=f"report {aircraft}", disable=not progress)
 
     def step(label):
@@ -354,6 +317,9 @@ class _Results:
     loop_shaping : _LoopShaping or None
         The attitude designs at each speed (loop shaping with one and two degrees of
         freedom, H∞ mixed sensitivity, LQR).
+    schedule : ScheduleResults or None
+        The model-following loop-shaping design scheduled over airspeed
+        (`helidyn.report.schedule`).
     """
 
     ac: object
@@ -376,6 +342,7 @@ class _Results:
     hq: list
     genhel: object = None
     loop_shaping: object = None
+    schedule: object = None
 
 
 @dataclass(frozen=True)
@@ -433,12 +400,15 @@ def _analyse(ac, model, speeds_kt, inflow: str, altitude: float, step) -> _Resul
     bo105 = _bo105_eigenvalues(ac) if _is_bo105(ac) else None
     genhel = _genhel(ac, inflow) if ac.name.lower() == "uh60a" else None
     hq = _handling(speeds_kt, lins)
-    loop_shaping = _loop_shaping(ac, speeds_kt, trims, lins, k_mid, lqr, hinf, inflow, altitude)
+    free_wake = {s: what[2] for s, wt, what in wake_linear if wt is not None}
+    loop_shaping = _loop_shaping(ac, speeds_kt, trims, lins, k_mid, lqr, hinf, inflow, altitude, free_wake)
     step("control")
+    schedule = schedule_analysis(model)
+    step("schedule")
     return _Results(ac=ac, model=model, inflow=inflow, altitude=altitude, speeds_kt=speeds_kt, trims=trims,
                     lins=lins, tables=tables, tracks=tracks, k_mid=k_mid, doublet=doublet, reductions=reductions,
                     lqr=lqr, hinf=hinf, inflow_cases=inflow_cases, wake_linear=wake_linear, bo105=bo105, hq=hq,
-                    genhel=genhel, loop_shaping=loop_shaping)
+                    genhel=genhel, loop_shaping=loop_shaping, schedule=schedule)
 
 
 def _genhel(ac, inflow: str):
@@ -654,6 +624,12 @@ _DESIGN_NAMES = ("loop shaping", "loop shaping 2-DOF", "loop shaping MF", "H∞ 
 _KEPT_LOOP_SHAPING = "loop shaping MF"
 
 
+#: Labels of the inflow models each design is closed around beside dynamic inflow: Keller's
+#: wake curvature (`WAKE_CURVATURE`) and the free wake (`trim_with_wake`, hover and the
+#: speed nearest 80 kt).
+KR_LABEL, FREE_WAKE_LABEL = "K_R", "free wake"
+
+
 @dataclass(frozen=True)
 class _AttitudeDesign:
     """One attitude design at one speed.
@@ -664,21 +640,32 @@ class _AttitudeDesign:
         The design, or why the synthesis failed.
     metrics : DesignMetrics or None
         On the full dynamic-inflow model.
-    slowest_kr : float
-        Slowest closed-loop root on the full model with wake curvature [1/s] (NaN
-        without that model).
     b : float
         b_{P,K} on the design model.
-    gap : float
-        δ_ν between the design model and the reduced wake-curvature model as the
-        design's feedback sees them (NaN without that model).
+    others : dict of str to DesignMetrics
+        On the full model of each other inflow model there is at this speed
+        (`KR_LABEL`, `FREE_WAKE_LABEL`).
+    gaps : dict of str to float
+        δ_ν between the design model and each other inflow model, reduced, as the
+        design's feedback sees them.
     """
 
     design: object
     metrics: object = None
-    slowest_kr: float = math.nan
     b: float = math.nan
-    gap: float = math.nan
+    others: dict = dataclasses.field(default_factory=dict)
+    gaps: dict = dataclasses.field(default_factory=dict)
+
+    @property
+    def slowest_kr(self) -> float:
+        """Slowest closed-loop root on the full wake-curvature model [1/s] (NaN without it)."""
+        m = self.others.get(KR_LABEL)
+        return m.slowest_root if m is not None else math.nan
+
+    @property
+    def gap(self) -> float:
+        """δ_ν to the reduced wake-curvature model (NaN without it)."""
+        return self.gaps.get(KR_LABEL, math.nan)
 
 
 @dataclass(frozen=True)
@@ -798,19 +785,21 @@ def _kr_models(ac, speeds_kt, trims, altitude: float) -> tuple[dict, list]:
     return out, failed
 
 
-def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str, altitude: float) -> _LoopShaping:
+def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str, altitude: float,
+                  free_wake: dict | None = None) -> _LoopShaping:
     """Loop shaping (`design_loop_shaping`) and LQR at each speed and the H∞ mixed
-    sensitivity at the design speed, on the reduced models, closed around the full ones;
-    the ν-gap to the wake-curvature models (dynamic inflow only) beside b_{P,K}. The
-    report's own LQR and H∞ designs are reused at the design speed (an H∞ synthesis
-    at each speed would add several seconds a speed)."""
+    sensitivity at the design speed, on the reduced models, closed around the full ones
+    and around the other inflow models: wake curvature (dynamic inflow only) at each
+    speed and the free wake where `free_wake` ({kt: LinearModel}) has one; the ν-gap
+    to each beside b_{P,K}. The report's own LQR and H∞ designs are reused at the design
+    speed (an H∞ synthesis at each speed would add several seconds a speed)."""
     import time
     import warnings
 
-    from ..analysis.design_metrics import design_metrics, design_nu_gap, generalized_margin, slowest_root
+    from ..analysis.design_metrics import design_metrics, design_nu_gap, generalized_margin
     from ..analysis.loop_shaping import design_loop_shaping
     from ..analysis.reduction import reduce
-    from ..analysis.synthesis import design_hinf, design_lqr, evaluate
+    from ..analysis.synthesis import design_hinf, design_lqr
 
     start = time.perf_counter()
     kr, failed = _kr_models(ac, speeds_kt, trims, altitude) if inflow == "dynamic" else ({}, [])
@@ -825,9 +814,10 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
                   "loop shaping MF": lambda: design_loop_shaping(red, model_following=True),
                   "H∞ mixed sensitivity": lambda: design_hinf(red, method="slycot"),
                   "LQR": lambda: design_lqr(red9)}
-        full_kr = kr.get(s)
-        reduced_kr = {"LQR": reduce(full_kr, keep="rigid_body_with_heading"),
-                      "other": reduce(full_kr)} if full_kr is not None else {}
+        others = {label: full for label, full in ((KR_LABEL, kr.get(s)), (FREE_WAKE_LABEL, (free_wake or {}).get(s)))
+                  if full is not None}
+        reduced = {label: {"LQR": reduce(full, keep="rigid_body_with_heading"), "other": reduce(full)}
+                   for label, full in others.items()}
         for name in _DESIGN_NAMES:
             if name == "H∞ mixed sensitivity" and k != k_mid:
                 continue  # SLICOT's synthesis takes seconds a speed: the report's own design only
@@ -837,14 +827,13 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
                     d = mine.get(name) if k == k_mid and mine.get(name) is not None else builds[name]()
                     m = design_metrics(d, lin)
                     b = generalized_margin(d)
-                    gap = slow_kr = math.nan
-                    if full_kr is not None:
-                        gap = design_nu_gap(d, d.plant, reduced_kr["LQR" if name == "LQR" else "other"])
-                        slow_kr = slowest_root(evaluate(d, full_kr).poles())
+                    on = {label: design_metrics(d, full) for label, full in others.items()}
+                    gaps = {label: design_nu_gap(d, d.plant, red_o["LQR" if name == "LQR" else "other"])
+                            for label, red_o in reduced.items()}
                 except (RuntimeError, ValueError) as exc:  # a failed synthesis or measure is shown as such
                     designs[s, name] = _AttitudeDesign(design=str(exc)[:120])
                     continue
-            designs[s, name] = _AttitudeDesign(design=d, metrics=m, slowest_kr=slow_kr, b=b, gap=gap)
+            designs[s, name] = _AttitudeDesign(design=d, metrics=m, b=b, others=on, gaps=gaps)
         d = designs[s, "loop shaping"].design
         if isinstance(d, str):
             continue
@@ -893,7 +882,9 @@ def _figures(r: _Results) -> list:
                 ("reduced models", [_reduction_page(r)]),
                 ("LQR attitude command", [_lqr_page(r)]),
                 ("H-infinity attitude design", [_hinf_page(r)]),
-                ("H-infinity loop shaping; the attitude designs compared", _loop_shaping_pages(r)),
+                ("H-infinity loop shaping; the attitude designs compared, on every inflow model",
+                 _loop_shaping_pages(r)),
+                ("the loop-shaping design scheduled over speed", [_schedule_page(r)]),
                 ("handling qualities (ADS-33E-PRF)", [_handling_page(r)])]
     if r.bo105 is not None:
         sections.append(("validation: Bo105 against Padfield's Helisim", [_validation_page(r)]))
@@ -1420,12 +1411,12 @@ def _wake_linear_page(r: _Results):
 
 
 def _loop_shaping_pages(r: _Results) -> list:
-    """The loop-shaping design's loops and steps, then the three attitude designs side
-    by side (or why there are none)."""
+    """The loop-shaping design's loops and steps, the attitude designs side by side,
+    the designs on every inflow model (or why there are none)."""
     ls = r.loop_shaping
     if ls is None:
         return [text_page(f"{r.ac.name}: H∞ loop shaping", ["The attitude designs were not computed."])]
-    return [_loop_shaping_page(r, ls), _designs_page(r, ls)]
+    return [_loop_shaping_page(r, ls), _designs_page(r, ls), _inflow_models_page(r, ls)]
 
 
 def _loop_shaping_page(r: _Results, ls: _LoopShaping):
@@ -1611,6 +1602,108 @@ def _designs_page(r: _Results, ls: _LoopShaping):
     _suptitle(fig, f"{r.ac.name}: attitude designs per speed, loop shaping (1-DOF, 2-DOF, model following MF) "
               "beside H∞ mixed sensitivity and LQR\n"
               f"Loop shaping and LQR at every speed, H∞ mixed sensitivity at {r.speeds_kt[ls.k_mid]:g} kt (the "
-              f"report's design); {ls.note}; the designs and models of these two pages took {ls.elapsed:.0f} s.",
+              f"report's design); {ls.note}; the designs and models of this page, the page before and the page "
+              f"after took {ls.elapsed:.0f} s.",
               fontsize=9)
     return fig
+
+
+#: The inflow models of the inflow-model page, in the order of their bars: label, colour.
+_INFLOW_MODELS = (("dynamic inflow", "0.55"), (KR_LABEL, "C0"), (FREE_WAKE_LABEL, "C3"))
+
+#: Off-axis ratios drawn up to this height; a taller bar is cut and its value written.
+_OFF_AXIS_CAP = 0.6
+
+
+def _inflow_models_page(r: _Results, ls: _LoopShaping):
+    """Each attitude design closed around every inflow model at the speeds with a
+    free-wake model: off-axis ratio at 1 s and slowest root per model, and b_{P,K}
+    against the ν-gap to each model."""
+    speeds = [s for s in r.speeds_kt if any(FREE_WAKE_LABEL in row.others for (s_, _), row in ls.designs.items()
+                                            if s_ == s and not isinstance(row.design, str))][:2]
+    if not speeds:
+        return text_page(f"{r.ac.name}: the attitude designs on every inflow model",
+                         ["No free-wake linear model: the report was run with uniform inflow, or without hover or a "
+                          "speed of 60 kt or more, or the trim with the free wake failed (see the free-wake page)."])
+    fig, axs = _page(3, len(speeds), squeeze=False, height_ratios=(1.0, 1.0, 0.9))
+    for c, s in enumerate(speeds):
+        names = [n for n in _DESIGN_NAMES if (s, n) in ls.designs and not isinstance(ls.designs[s, n].design, str)]
+        rows = [ls.designs[s, n] for n in names]
+        where = "hover" if s == 0.0 else f"{s:g} kt"
+        _inflow_bars(axs[0, c], rows, names, "off_axis_1s")
+        axs[0, c].axhline(0.1, color="k", lw=0.8, ls=":")
+        axs[0, c].set_ylim(0.0, _OFF_AXIS_CAP * 1.25)
+        axs[0, c].set_ylabel("off-axis ratio at 1 s", fontsize=8)
+        axs[0, c].set_title(f"{where}: off-axis / on-axis attitude at 1 s on each model\n(dotted: the 10 % goal; "
+                            "hatched: unstable on that model)", fontsize=8)
+        _inflow_bars(axs[1, c], rows, names, "slowest_root")
+        axs[1, c].set_yscale("symlog", linthresh=0.01)
+        axs[1, c].axhline(0.0, color="k", lw=0.8)
+        lo, hi = axs[1, c].get_ylim()
+        axs[1, c].set_ylim(lo * 1.5, max(hi, 0.01) * 30.0)
+        axs[1, c].set_ylabel("slowest closed-loop root [1/s]", fontsize=8)
+        kr_open = ls.kr_open_loop.get(s, math.nan)
+        axs[1, c].set_title(f"{where}: slowest root on each full model\n(above 0: unstable; scale linear within "
+                            "±0.01)" + (f"\nthe K_R model itself diverges: {kr_open:+.1f} 1/s open loop" if kr_open > 1.0
+                                       else ""), fontsize=8)
+        _gap_bars(axs[2, c], rows, names, where)
+        for a in axs[:, c]:
+            a.set_xticks(np.arange(len(names)), [n.replace("loop shaping", "LS").replace(" mixed sensitivity", " MS")
+                                                 for n in names], fontsize=7)
+            a.tick_params(axis="y", labelsize=7)
+            a.grid(True, axis="y", alpha=0.3)
+        axs[0, c].legend(fontsize=7, loc="upper left", ncol=3)
+    _suptitle(fig, f"{r.ac.name}: the attitude designs on every inflow model\n"
+              "Each design, made on the 8-state dynamic-inflow model, closed around the full model with dynamic "
+              f"inflow, with Keller's wake curvature (K_R = {WAKE_CURVATURE:g}) and with the free wake "
+              "(trim_with_wake: the wake's inflow at the trim on top of Pitt–Peters, its distortion under "
+              "tip-path-plane rates; the thesis's free-wake linear model is in studies/loop_shaping_uh60a.py "
+              "--free-wake). LS: loop shaping; MS: mixed sensitivity (at the design speed only).", fontsize=9)
+    return fig
+
+
+def _inflow_bars(a, rows, names, field: str) -> None:
+    """One group of bars per design, one bar per inflow model: `field` of each model's
+    DesignMetrics; a bar hatched where the design is unstable on that model."""
+    width = 0.8 / len(_INFLOW_MODELS)
+    for j, (label, colour) in enumerate(_INFLOW_MODELS):
+        metrics = [row.metrics if j == 0 else row.others.get(label) for row in rows]
+        x = np.arange(len(rows)) + (j - (len(_INFLOW_MODELS) - 1) / 2) * width
+        for xk, m in zip(x, metrics):
+            if m is None:
+                continue
+            value = getattr(m, field)
+            unstable = m.slowest_root >= 0.0
+            if field == "off_axis_1s":  # an unstable loop's ratio means nothing: drawn to the cap
+                shown = _OFF_AXIS_CAP if unstable or not np.isfinite(value) else min(value, _OFF_AXIS_CAP)
+            else:
+                shown = value
+            a.bar(xk, shown, width, color=colour, hatch="///" if unstable else None, edgecolor="k" if unstable else
+                  colour, lw=0.5)
+            if field == "off_axis_1s":
+                text = "unst." if unstable else f"{value:.2f}"
+                a.text(xk, shown + 0.01, text, rotation=90, ha="center", va="bottom", fontsize=7)
+        a.bar([], [], color=colour, label=label)
+    a.set_xlim(-0.6, len(rows) - 0.4)
+
+
+def _gap_bars(a, rows, names, where: str) -> None:
+    """b_{P,K} of each design (bars) against its ν-gap to each other inflow model
+    (markers): below the bar, stability on that model is guaranteed."""
+    x = np.arange(len(rows))
+    a.bar(x, [row.b for row in rows], 0.5, color="0.8", edgecolor="0.4", label="b_P,K")
+    for (label, colour), marker in zip(_INFLOW_MODELS[1:], ("v", "D")):
+        gaps = [row.gaps.get(label, np.nan) for row in rows]
+        a.plot(x, gaps, marker, color=colour, ms=6, ls="none", label=f"δν to {label}")
+    a.set_ylim(0.0, a.get_ylim()[1] * 1.5)  # room for the legend
+    a.set_ylabel("b_P,K and δν [-]", fontsize=8)
+    a.set_title(f"{where}: b_P,K (bars) against the ν-gap from\nthe design model (markers; below its bar: "
+                "stable, guaranteed)", fontsize=8)
+    a.legend(fontsize=7, loc="upper left", ncol=3)
+
+
+def _schedule_page(r: _Results):
+    """The loop-shaping design scheduled over speed (`helidyn.report.schedule`)."""
+    if r.schedule is None:
+        return text_page(f"{r.ac.name}: the loop-shaping design scheduled over speed", ["Not computed."])
+    return schedule_page(r.ac.name, r.schedule)
