@@ -225,6 +225,13 @@ def derivative_table(smoke: bool):
                                                                                 method="truncate")
         rows["residualised, file's loading (16,000 lb, FS 358.0)"] = hilbert_derivatives(Model(load_aircraft("uh60a")),
                                                                                        speeds)
+        # which physics moves them: each piece switched to GenHel's form, one at a time
+        for label, kw in (("GenHel's interference (all four pieces)", {"interference": "genhel"}),
+                          ("GenHel's rotor wash on the fuselage only", {"interference": ("fuselage",)}),
+                          ("GenHel's rotor wash on the stabilator only", {"interference": ("stabilator",)}),
+                          ("uniform inflow", {"inflow": "uniform"}),
+                          ("two blade modes", {"n_modes": 2})):
+            rows[f"residualised, Hilbert's loading, {label}"] = hilbert_derivatives(hilbert_model(**kw), speeds)
     for label, d in rows.items():
         lines.append(f"  {label}:")
         for i, kt in enumerate(speeds):
@@ -270,13 +277,14 @@ def main(argv=None) -> int:
     table, hil = derivative_table(args.smoke)
     lines += table
     print("\n".join(table))
-    from helidyn.report.pdf import genhel_page, text_page, write_pdf
+    from helidyn.report.layout import text_pages
+    from helidyn.report.pdf import genhel_page, write_pdf
 
     out = Path(args.out) / "uh60a_validation.pdf"
     out.parent.mkdir(parents=True, exist_ok=True)
     note = "Quasi-static derivatives [1/s], residualised, Hilbert's loading (16,400 lb, FS 360.4 / WL 247.2), sea level"
-    write_pdf(out, [genhel_page(own, None if args.smoke else hil, others=others, derivative_note=note),
-                    text_page("UH-60A against GenHel: tables", lines, fontsize=5.6)])
+    write_pdf(out, [genhel_page(own, None if args.smoke else hil, others=others, derivative_note=note)]
+              + text_pages("UH-60A against GenHel: tables", lines))
     print(f"wrote {out}")
     return 0
 

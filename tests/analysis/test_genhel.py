@@ -137,3 +137,21 @@ def test_with_jgenhels_forms_the_trim_closes_on_jgenhels_own():
     assert abs(d["pitch_attitude_deg"]) < 0.3 and abs(d["coning_deg"]) < 0.3
     assert abs(d["sideslip_deg"]) < 0.8 and abs(d["beta_1c_deg"]) < 0.8 and abs(d["beta_1s_deg"]) < 0.3
     assert c["lambda_0"][0] == pytest.approx(c["lambda_0"][1], rel=0.02)
+
+
+@pytest.mark.slow
+def test_xu_at_20_kt_is_set_by_the_rotor_wash_on_the_airframe():
+    """Which physics sets Xu at 20 kt (Hilbert, NASA TM-85890: −0.0104 1/s): switching
+    the interference model (helidyn's wake cylinder → GenHel's empirical rotor wash on
+    fuselage, stabilator, fin and tail rotor) moves it several times more than switching
+    the inflow (Pitt–Peters → uniform), and the two interference models bracket
+    Hilbert's value (measured −0.0065 and −0.0164 1/s, uniform inflow −0.0061: the
+    low-speed Xu is the wake sweeping off the airframe, not the rotor's inflow)."""
+    from helidyn.analysis.genhel import hilbert_derivatives, hilbert_model
+
+    hilbert = uh60a_genhel().hilbert_derivatives
+    ref = hilbert["Xu"][list(hilbert["equivalent_airspeed_kt"]).index(20.0)]
+    own, genhel, uniform = (float(hilbert_derivatives(hilbert_model(**kw), (20.0,))["Xu"][0])
+                            for kw in ({}, {"interference": "genhel"}, {"inflow": "uniform"}))
+    assert abs(genhel - own) > 3.0 * abs(uniform - own)
+    assert min(own, genhel) < ref < max(own, genhel)

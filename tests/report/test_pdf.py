@@ -224,3 +224,20 @@ def test_loop_shaping_analysis_at_80_kt(uh60a_aircraft, uh60a_trims, uh60a_lin, 
         tn, yn = ls.nonlinear_steps[cmd]
         k = np.searchsorted(tn, 1.0)
         assert tn[-1] == pytest.approx(3.0) and abs(yn[k, off]) < 0.1 * abs(yn[k, on])
+
+
+def test_text_pages_break_at_a_blank_line_and_keep_every_line():
+    """A long table set over pages: every line kept in order, no page over its limit,
+    a page broken after a table (at a blank line) rather than inside the next."""
+    from helidyn.report.layout import text_pages
+    from helidyn.report.pdf import outside_page
+
+    lines = [f"table A row {i}" for i in range(50)] + [""] + [f"table B row {i}" for i in range(40)]
+    pages = text_pages("t", lines, per_page=60)
+    assert len(pages) == 2
+    bodies = [[t.get_text() for t in p.texts][1].split("\n") for p in pages]
+    assert bodies[0] == lines[:51] and bodies[1] == lines[51:]
+    assert [p.texts[0].get_text() for p in pages] == ["t (1 of 2)", "t (2 of 2)"]
+    wide = text_pages("wide", ["x" * 170] * 5)  # set smaller than 7 pt, and within the page
+    assert len(wide) == 1 and outside_page(wide[0]) == [] and outside_page(text_page("wide", ["x" * 170])) != []
+    plt.close("all")

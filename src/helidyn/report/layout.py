@@ -3,7 +3,7 @@ smallest type, a page of text, wrapping to the page width, constrained-layout ax
 
 from __future__ import annotations
 
-__all__ = ["A4", "MIN_FONTSIZE", "text_page"]
+__all__ = ["A4", "MIN_FONTSIZE", "text_page", "text_pages"]
 
 
 #: Page size of every page [in]: A4 portrait.
@@ -51,3 +51,25 @@ def _frequency_axis(ax):
 def _suptitle(fig, text: str, fontsize: float = 11.0):
     """The page title, wrapped to the page width."""
     return fig.suptitle(_wrap(text, fontsize), fontsize=fontsize)
+
+
+def text_pages(title: str, lines, *, per_page: int = 88, fontsize: float = 7.0) -> list:
+    """`lines` on as many `text_page` pages as they need, `per_page` lines a page at
+    most, each page broken at the last blank line before its limit where there is one
+    (a table kept whole); the pages after the first titled "… (k of n)". The type is
+    `fontsize` [pt], or smaller where the longest line would not fit the page's width
+    (monospaced, 0.6 em a character)."""
+    lines = list(lines)
+    longest = max((len(line) for line in lines), default=1)
+    fontsize = min(fontsize, (A4[0] - 0.9) * 72.0 / (0.61 * longest))
+    chunks = []
+    while lines:
+        cut = len(lines) if len(lines) <= per_page else per_page
+        if cut < len(lines):
+            blank = max((i for i in range(cut) if not lines[i].strip()), default=0)
+            cut = blank + 1 if blank > per_page // 2 else cut
+        chunks.append(lines[:cut])
+        lines = lines[cut:]
+    n = len(chunks)
+    return [text_page(title if n == 1 else f"{title} ({k + 1} of {n})", chunk, fontsize=fontsize)
+            for k, chunk in enumerate(chunks)]
