@@ -34,7 +34,7 @@ import numpy as np
 from helidyn import Model, load_aircraft
 from helidyn.analysis.genhel import (GENHEL_PIECES, SweepResult, ballin_model, genhel_collective_stick,
                                      genhel_terms, genhel_trim, hilbert_derivatives, hilbert_model,
-                                     stabilator_schedule_deg, trim_summary, trim_sweep)
+                                     stabilator_schedule_deg, trim_summary, trim_sweep, with_genhel_tip_loss)
 from helidyn.validation import uh60a_genhel
 
 TABLE_KT = (21.0, 50.0, 72.0, 96.0, 118.0, 140.0)
@@ -229,6 +229,8 @@ def derivative_table(smoke: bool):
         for label, kw in (("GenHel's interference (all four pieces)", {"interference": "genhel"}),
                           ("GenHel's rotor wash on the fuselage only", {"interference": ("fuselage",)}),
                           ("GenHel's rotor wash on the stabilator only", {"interference": ("stabilator",)}),
+                          ("GenHel's tip loss 0.97 on the lift",
+                           {"aircraft": with_genhel_tip_loss(load_aircraft("uh60a"), lift_only=True)}),
                           ("uniform inflow", {"inflow": "uniform"}),
                           ("two blade modes", {"n_modes": 2})):
             rows[f"residualised, Hilbert's loading, {label}"] = hilbert_derivatives(hilbert_model(**kw), speeds)
