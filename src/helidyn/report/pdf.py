@@ -1630,23 +1630,23 @@ def _inflow_models_page(r: _Results, ls: _LoopShaping):
         names = [n for n in _DESIGN_NAMES if (s, n) in ls.designs and not isinstance(ls.designs[s, n].design, str)]
         rows = [ls.designs[s, n] for n in names]
         where = "hover" if s == 0.0 else f"{s:g} kt"
-        _inflow_bars(axs[0, c], rows, names, "off_axis_1s")
+        _inflow_bars(axs[0, c], rows, "off_axis_1s")
         axs[0, c].axhline(0.1, color="k", lw=0.8, ls=":")
         axs[0, c].set_ylim(0.0, _OFF_AXIS_CAP * 1.25)
         axs[0, c].set_ylabel("off-axis ratio at 1 s", fontsize=8)
         axs[0, c].set_title(f"{where}: off-axis / on-axis attitude at 1 s on each model\n(dotted: the 10 % goal; "
                             "hatched: unstable on that model)", fontsize=8)
-        _inflow_bars(axs[1, c], rows, names, "slowest_root")
+        _inflow_bars(axs[1, c], rows, "slowest_root")
         axs[1, c].set_yscale("symlog", linthresh=0.01)
         axs[1, c].axhline(0.0, color="k", lw=0.8)
         lo, hi = axs[1, c].get_ylim()
         axs[1, c].set_ylim(lo * 1.5, max(hi, 0.01) * 30.0)
         axs[1, c].set_ylabel("slowest closed-loop root [1/s]", fontsize=8)
         kr_open = ls.kr_open_loop.get(s, math.nan)
+        diverges = f"\nthe K_R model itself diverges: {kr_open:+.1f} 1/s open loop" if kr_open > 1.0 else ""
         axs[1, c].set_title(f"{where}: slowest root on each full model\n(above 0: unstable; scale linear within "
-                            "±0.01)" + (f"\nthe K_R model itself diverges: {kr_open:+.1f} 1/s open loop" if kr_open > 1.0
-                                       else ""), fontsize=8)
-        _gap_bars(axs[2, c], rows, names, where)
+                            f"±0.01){diverges}", fontsize=8)
+        _gap_bars(axs[2, c], rows, where)
         for a in axs[:, c]:
             a.set_xticks(np.arange(len(names)), [n.replace("loop shaping", "LS").replace(" mixed sensitivity", " MS")
                                                  for n in names], fontsize=7)
@@ -1662,7 +1662,7 @@ def _inflow_models_page(r: _Results, ls: _LoopShaping):
     return fig
 
 
-def _inflow_bars(a, rows, names, field: str) -> None:
+def _inflow_bars(a, rows, field: str) -> None:
     """One group of bars per design, one bar per inflow model: `field` of each model's
     DesignMetrics; a bar hatched where the design is unstable on that model."""
     width = 0.8 / len(_INFLOW_MODELS)
@@ -1687,7 +1687,7 @@ def _inflow_bars(a, rows, names, field: str) -> None:
     a.set_xlim(-0.6, len(rows) - 0.4)
 
 
-def _gap_bars(a, rows, names, where: str) -> None:
+def _gap_bars(a, rows, where: str) -> None:
     """b_{P,K} of each design (bars) against its ν-gap to each other inflow model
     (markers): below the bar, stability on that model is guaranteed."""
     x = np.arange(len(rows))
