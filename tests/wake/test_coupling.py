@@ -355,3 +355,33 @@ def test_banked_turn_trim_with_wake(model):
     y, _ = state_at(wt.trim, 0.0)
     assert wt.element_inflow.reference_rates[0] == pytest.approx(y[4] / model.omega, rel=0.05)
     assert abs(wt.element_inflow.reference_rates[0]) > 1e-3
+
+
+@pytest.mark.slow
+def test_hover_warm_start_reaches_the_same_trim_in_fewer_iterations(model, uh60a_trims):
+    """Opt-in (two trims with the wake, 20 s): `trim_with_wake` warm-starts its later
+    wake solutions in hover (the default there; the default suite's hover trims use
+    it). On a 30° grid with 2 turns: the same trim as without the warm start within the
+    loop's 0.01° tolerance a few times over (measured 0.002°), the same C_T within
+    0.1 % (measured 1e-4), and the last wake solution in under half the cold one's
+    relaxation iterations (measured 19 against 176; on the 15° grid 17–62 against
+    about 195 per later solution, 28.9 → 12.6 s in all)."""
+    base = uh60a_trims[0]
+    grid = dict(dpsi=math.radians(30.0), turns=2, far_turns=1, rate_distortion=False, progress=False,
+                max_wake_solutions=12)
+    warm, cold = (trim_with_wake(model, base.condition, initial=base, warm_start=w, **grid) for w in (True, False))
+    assert np.max(np.abs(np.degrees(warm.controls[-1] - cold.controls[-1]))) < 0.03
+    assert warm.thrust_coefficient[-1] == pytest.approx(cold.thrust_coefficient[-1], rel=1e-3)
+    assert len(warm.wake.rms_history) < 0.5 * len(cold.wake.rms_history)
+
+
+def test_warm_start_on_another_grid_is_refused(model, hover):
+    from helidyn.wake import solve_wake
+
+    base, warm = hover
+    with pytest.raises(ValueError, match="warm_start must be a wake on the same grid"):
+        solve_wake(model, base, dpsi=math.radians(30.0), turns=3, progress=False, warm_start=warm.wake)
+    with pytest.raises(TypeError, match="warm_start must be a WakeSolution"):
+        solve_wake(model, base, progress=False, warm_start="wake")
+    with pytest.raises(TypeError, match="warm_start must be True, False or None"):
+        trim_with_wake(model, base.condition, initial=base, progress=False, warm_start="yes", **COARSE)

@@ -64,6 +64,10 @@ from .solve import solve_wake
 __all__ = ["WakeTrimError", "WakeTrimResult", "trim_with_wake", "wake_inflow_coefficients", "wake_rate_coefficients",
            "pitt_peters_coefficients"]
 
+#: Below this advance ratio `trim_with_wake` warm-starts each later wake solution from the
+#: previous one (hover, where the loop's wakes differ smoothly; see its docstring).
+WARM_START_ADVANCE_RATIO = 0.01
+
 
 def wake_inflow_coefficients(solution: WakeSolution, harmonics: int) -> np.ndarray:
     """Fourier coefficients over the blade azimuth of the wake's inflow at each element.
@@ -268,7 +272,7 @@ class WakeTrimError(TrimError):
 def trim_with_wake(model, condition: FlightCondition, *, harmonics: int = 4, tolerance: float = math.radians(0.01),
                    max_wake_solutions: int = 8, inflow_relaxation: float = 1.5, rate_distortion: bool = True,
                    rate_step: float = 0.1, rate_circulation: str = "held", initial: TrimResult | None = None,
-                   progress: bool = True,
+                   warm_start: bool | None = None, progress: bool = True,
                    **wake_options) -> WakeTrimResult:
     """Trim with the free wake's inflow (Theodore 2000, Fig. 3.4), and its rate distortion.
 
@@ -299,6 +303,13 @@ def trim_with_wake(model, condition: FlightCondition, *, harmonics: int = 4, tol
         The form of that derivative (`wake_rate_coefficients`).
     initial : TrimResult, optional
         The trim without the wake, if already computed.
+    warm_start : bool, optional
+        Start each wake solution after the first from the previous one's geometry and
+        bound circulation (`solve_wake`'s ``warm_start``). Default: in hover (advance
+        ratio below `WARM_START_ADVANCE_RATIO`), where it takes the loop's later wake
+        solutions from about 195 to 17–62 relaxation iterations each (UH-60A, 15°,
+        3 turns: 28.9 → 12.6 s, the same controls within the loop's tolerance), and
+        not in forward flight, where it keeps the loop from settling.
     progress : bool
         Progress bars of the wake solutions.
     **wake_options
@@ -331,6 +342,10 @@ def trim_with_wake(model, condition: FlightCondition, *, harmonics: int = 4, tol
         raise ValueError("trim_with_wake needs identical blades (the wake is solved for blade 1 and repeated)")
     if not (isinstance(inflow_relaxation, (int, float)) and 0.0 < inflow_relaxation < 2.0):
         raise ValueError(f"inflow_relaxation must be in (0, 2); got {inflow_relaxation!r}")
+    if warm_start not in (None, True, False):
+        raise TypeError(f"warm_start must be True, False or None; got {warm_start!r}")
+    if warm_start is None:
+        warm_start = condition.speed < WARM_START_ADVANCE_RATIO * model.omega * model.rotor.radius
     t0 = time.perf_counter()
     base = model.with_element_inflow(None) if model.element_inflow is not None else model
     rm = base.rotor
@@ -348,12 +363,13 @@ def trim_with_wake(model, condition: FlightCondition, *, harmonics: int = 4, tol
     relax = float(inflow_relaxation)
     for it in range(1, max_wake_solutions + 1):
         try:
-            # the circulation loop starts from the Pitt–Peters inflow of this trim (the
-            # model without the element inflow): started from the wake's own inflow, the
-            # tip elements carry the previous blade's vortex-driven peak of circulation, the
-            # roll-up takes its tip vortex from them, and in forward flight the relaxation
-            # diverges (UH-60A at μ = 0.2, second wake solution)
-            ws = solve_wake(base, tr, progress=progress, **wake_options)
+            # in forward flight the circulation loop starts from the Pitt–Peters inflow of
+            # this trim (the model without the element inflow): started from the wake's own
+            # inflow, the tip elements carry the previous blade's vortex-driven peak of
+            # circulation, the roll-up takes its tip vortex from them, and the relaxation
+            # diverges (UH-60A at μ = 0.2, second wake solution); in hover the previous
+            # wake is the better start (`warm_start`)
+            ws = solve_wake(base, tr, progress=progress, warm_start=ws if warm_start else None, **wake_options)
         except WakeConvergenceError as err:
             raise WakeConvergenceError(f"trim with free wake, wake solution {it} (control changes so far "
                                        f"{', '.join(f'{math.degrees(c):.4f}' for c in changes) or 'none'} deg): {err}",

@@ -117,6 +117,7 @@ def solve_wake(
     inflow_harmonics: int | str | None = "trim",
     peak_hysteresis: float = 0.0,
     rates=None,
+    warm_start: WakeSolution | None = None,
     kernel: str = "fast",
     newton: bool = False,
     newton_start: float = 0.05,
@@ -207,6 +208,14 @@ def solve_wake(
     rates : array_like, shape (3,), optional
         Body rates (p, q, r) [rad/s] imposed on the wake (maneuver term −ω × r),
         instead of the trim's; the blade aerodynamics keep the trim's state.
+    warm_start : WakeSolution, optional
+        The wake of a nearby trim on the same grid (blades, Δψ, turns, root vortex):
+        its vortex geometry starts the relaxation instead of the rigid helix and its
+        bound circulation starts the circulation loop instead of this trim's
+        (`trim_with_wake` in hover). In forward flight it can keep the trim loop
+        from settling: the previous wake's blade–vortex-driven circulation peaks feed
+        the next wake's roll-up (UH-60A at 80 kt: the loop's control changes stay at
+        0.14–0.40° over 8 wake solutions).
     kernel : {"fast", "exact"}
         Biot–Savart kernel variant.
     newton : bool
@@ -297,8 +306,10 @@ def solve_wake(
         system, last_peak[0] = problem.system(gamma_el, lam_nw, previous_peak=last_peak[0])
         return system
 
+    if warm_start is not None:
+        geometry0, gamma_el = _warm_start(warm_start, grid, root_vortex, gamma_el.shape)
     system = build(gamma_el, lam0)
-    geometry = rigid_helix(system, lam0 * Om * R)
+    geometry = rigid_helix(system, lam0 * Om * R) if warm_start is None else geometry0
     history: list[float] = []
     changes: list[float] = []
     iterations = 0
@@ -427,3 +438,21 @@ def solve_wake(
         peak_elements=np.asarray(last_peak[0]),
         near_wake_inflow=lam_mean,
     )
+
+
+def _warm_start(ws, grid, root_vortex: bool, circulation_shape) -> tuple[np.ndarray, np.ndarray]:
+    """The reference blade's vortex nodes of the wake `ws`, shape (n_ψ, n_tr, n_ζ, 3),
+    and its bound circulation, shape (n_ψ, n_a), checked to fit `grid`."""
+    if not isinstance(ws, WakeSolution):
+        raise TypeError(f"warm_start must be a WakeSolution or None; got {type(ws).__name__}")
+    fits = (ws.n_blades == grid.n_blades and ws.tip_vortex.shape[1:3] == (grid.n_psi, grid.n_zeta)
+            and (ws.root_vortex is not None) == bool(root_vortex)
+            and np.shape(ws.bound_circulation) == tuple(circulation_shape))
+    if not fits:
+        raise ValueError("warm_start must be a wake on the same grid (blades, azimuths, wake nodes, elements) with "
+                         f"the same vortices: got nodes {ws.tip_vortex.shape[:3]}, circulation "
+                         f"{np.shape(ws.bound_circulation)}, root vortex {ws.root_vortex is not None}; expected "
+                         f"({grid.n_blades}, {grid.n_psi}, {grid.n_zeta}), {tuple(circulation_shape)}, "
+                         f"{bool(root_vortex)}")
+    vortices = [ws.tip_vortex[0]] + ([ws.root_vortex[0]] if root_vortex else [])
+    return np.stack(vortices, axis=1).copy(), np.array(ws.bound_circulation, dtype=float)
