@@ -210,9 +210,9 @@ def solve_wake(
         instead of the trim's; the blade aerodynamics keep the trim's state.
     warm_start : WakeSolution, optional
         The wake of a nearby trim on the same grid (blades, Δψ, turns, root vortex):
-        its vortex geometry starts the relaxation instead of the rigid helix and its
-        bound circulation starts the circulation loop instead of this trim's
-        (`trim_with_wake` in hover). In forward flight it can keep the trim loop
+        its vortex geometry starts the relaxation instead of the rigid helix and, with
+        the circulation loop on, its bound circulation starts the loop instead of this
+        trim's (`trim_with_wake` in hover). In forward flight it can keep the trim loop
         from settling: the previous wake's blade–vortex-driven circulation peaks feed
         the next wake's roll-up (UH-60A at 80 kt: the loop's control changes stay at
         0.14–0.40° over 8 wake solutions).
@@ -307,7 +307,9 @@ def solve_wake(
         return system
 
     if warm_start is not None:
-        geometry0, gamma_el = _warm_start(warm_start, grid, root_vortex, gamma_el.shape)
+        geometry0, warm_gamma = _warm_start(warm_start, grid, root_vortex, gamma_el.shape)
+        if circulation_loop:  # without the loop the wake is that of this trim's own circulation
+            gamma_el = warm_gamma
     system = build(gamma_el, lam0)
     geometry = rigid_helix(system, lam0 * Om * R) if warm_start is None else geometry0
     history: list[float] = []
