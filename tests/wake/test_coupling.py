@@ -387,17 +387,17 @@ def test_warm_start_on_another_grid_is_refused(model, hover):
         trim_with_wake(model, base.condition, initial=base, progress=False, warm_start="yes", **COARSE)
 
 
-def test_warm_start_without_the_circulation_loop_keeps_the_trims_circulation(model, uh60a_trims):
+def test_warm_start_without_the_circulation_loop_keeps_the_trims_circulation(model, hover):
     """With ``circulation_loop=False`` the wake is that of the trim's own circulation,
-    warm start or not: only the geometry is taken from the other wake (the same bound
-    circulation exactly, the geometry within a few relaxation tolerances)."""
+    warm start or not: only the geometry is taken from the other wake (here the hover
+    trim's looped one; the same bound circulation exactly, the geometry within a few
+    relaxation tolerances)."""
     from helidyn.wake import solve_wake
 
-    base = uh60a_trims[0]
-    grid = dict(dpsi=math.radians(30.0), turns=3, far_turns=1, progress=False)
-    looped = solve_wake(model, base, **grid)
-    cold = solve_wake(model, base, circulation_loop=False, **grid)
-    warm = solve_wake(model, base, circulation_loop=False, warm_start=looped, **grid)
+    base, wt = hover
+    looped = wt.wake
+    cold = solve_wake(model, base, circulation_loop=False, progress=False, **COARSE)
+    warm = solve_wake(model, base, circulation_loop=False, progress=False, warm_start=looped, **COARSE)
     assert np.array_equal(warm.bound_circulation, cold.bound_circulation)
     assert not np.allclose(looped.bound_circulation, cold.bound_circulation, rtol=1e-3)
     R = model.rotor.radius
