@@ -249,21 +249,29 @@ def test_forward_flight_circulation_loop(ff_model, ff_trim, mu):
 FF_LOOP_10 = dict(FF_LOOP, dpsi=math.radians(10.0), turns=4, far_turns=3, initial_core_radius=0.6 * CHORD)
 
 
-def test_newton_krylov_finishes_the_wake_where_the_relaxation_stalls(uh60a_model, uh60a_trims):
+@pytest.mark.slow
+def test_the_relaxation_alone_stalls_at_80_kt(uh60a_model, uh60a_trims):
     """The UH-60A with GenHel's profile-drag increment at 80 kt (μ = 0.186), `FF_LOOP`:
     the relaxation alone stalls in its first circulation pass (RMS(Δr)/R 4.8e-4 rising
     to 5.8e-4 over its last five of 500 iterations), which is why the other
-    forward-flight tests use `ff_model`. Relaxed only to 2e-3 and finished by
-    Newton–Krylov on the periodic wake equations (``newton=True``,
-    `helidyn.wake.periodic`: geometry, circulation and near-wake inflow together to
-    |F|∞ < 1e-9), the same wake converges (measured 5.9 s, 155 relaxation iterations,
-    λ0 0.0146, C_T 0.00546). Asked: the stall, then the same physical checks as
-    `test_forward_flight_circulation_loop`."""
+    forward-flight tests use `ff_model` and why
+    `test_newton_krylov_finishes_the_wake_where_the_relaxation_stalls` finishes it by
+    Newton–Krylov. Opt-in: the 500 iterations take 10–12 s on 2 cores."""
     from helidyn.wake.relaxation import WakeConvergenceError
 
-    tr = uh60a_trims[80]
     with pytest.raises(WakeConvergenceError, match="did not converge"):
-        solve_wake(uh60a_model, tr, **FF_LOOP)
+        solve_wake(uh60a_model, uh60a_trims[80], **FF_LOOP)
+
+
+def test_newton_krylov_finishes_the_wake_where_the_relaxation_stalls(uh60a_model, uh60a_trims):
+    """The UH-60A with GenHel's profile-drag increment at 80 kt (μ = 0.186), `FF_LOOP`,
+    where the relaxation alone stalls (`test_the_relaxation_alone_stalls_at_80_kt`).
+    Relaxed only to 2e-3 and finished by Newton–Krylov on the periodic wake equations
+    (``newton=True``, `helidyn.wake.periodic`: geometry, circulation and near-wake
+    inflow together to |F|∞ < 1e-9), the same wake converges (measured 5.9 s, 155
+    relaxation iterations, λ0 0.0146, C_T 0.00546). Asked: the same physical checks as
+    `test_forward_flight_circulation_loop`."""
+    tr = uh60a_trims[80]
     sol = solve_wake(uh60a_model, tr, **FF_LOOP | dict(wake_tolerance=2e-3, newton=True))
     assert sol.circulation_history[-1] == 0.0  # the Newton finish
     lam_pp, ct_trim = _trim_inflow_and_thrust(uh60a_model, tr, sol.psi)
@@ -280,8 +288,10 @@ PHYSICAL_CORE = dict(FF_LOOP, initial_core_radius=0.1 * CHORD, max_iterations=30
                      newton_method="continuation", newton_start=1.0)
 
 
+@pytest.mark.slow
 def test_physical_core_wake_converges_by_pseudo_transient_continuation(ff_model, ff_trim):
-    """μ = 0.1 (41 kt), 15°, 3 turns, `PHYSICAL_CORE`. The relaxation alone does not
+    """Opt-in (25–30 s on 2 cores, most of it the continuation's Biot–Savart products).
+    μ = 0.1 (41 kt), 15°, 3 turns, `PHYSICAL_CORE`. The relaxation alone does not
     converge (RMS 8e-3 to 1.4e-2 over the last five of 500 iterations of its first
     pass); pseudo-transient continuation on the periodic wake equations after 300
     relaxation iterations reaches |F|∞ < 1e-9 (12 s measured: λ0 0.0270, k_x 1.49,
