@@ -342,3 +342,45 @@ def test_model_following_rejects_bad_arguments(uh60a_lin):
     for bad in ("uwvr", [("u", "x")], [()], [("w", "w")]):
         with pytest.raises(AnalysisError, match="feedforward_states"):
             design_loop_shaping(red, model_following=True, feedforward_states=bad)
+
+
+def test_flap_design_model_keeps_the_rigid_body_feedforward_and_decouples(uh60a_lin):
+    """Module notes step 7, UH-60A, the full dynamic-inflow model in hover and at 80 kt.
+    With the first flap mode's cyclic coordinates kept (12 states), the feedforward is
+    that of the 8-state design at the same crossovers to round-off (residualising the
+    12-state model to the rigid body is residualising the full one), and the loop at
+    twice the crossovers in hover (5 and 4 rad/s; 1× at 80 kt) meets the issue's goals
+    on the full model: off-axis below 10 % of on-axis at 1 s (measured 0.097 and 0.037 on
+    the study's models), exact tracking, stable."""
+    from helidyn import reduce
+    from helidyn.analysis.design_metrics import design_metrics
+    from helidyn.analysis.loop_shaping import CROSSOVER, design_loop_shaping
+    from helidyn.analysis.reduction import RIGID_BODY, flap_states
+
+    assert flap_states(uh60a_lin[0]) == ("q2_1c", "q2_1s", "qd2_1c", "qd2_1s")  # q1 is the lag mode
+    for kt, scale in ((0, 2.0), (80, 1.0)):
+        crossover = {k: scale * v for k, v in CROSSOVER.items()}
+        flap = reduce(uh60a_lin[kt], keep="rigid_body_with_flap")
+        assert flap.states == RIGID_BODY + flap_states(uh60a_lin[kt])
+        d = design_loop_shaping(flap, model_following=True, crossover=crossover)
+        rigid = design_loop_shaping(reduce(uh60a_lin[kt]), model_following=True, crossover=crossover)
+        for key in "ABCD":
+            a, b = d.weights["feedforward"][key], rigid.weights["feedforward"][key]
+            assert np.allclose(a, b, rtol=1e-8, atol=1e-10 * max(1.0, np.abs(b).max())), (kt, key)
+        m = design_metrics(d, uh60a_lin[kt])
+        assert m.off_axis_1s < 0.10, kt
+        assert m.steady_state_error < 1e-6, kt
+        assert m.slowest_root < 0.0, kt
+
+
+def test_flap_states_need_a_named_flap_mode(uh60a_lin):
+    import dataclasses
+
+    from helidyn import reduce
+    from helidyn.analysis.reduction import flap_states
+
+    bare = dataclasses.replace(uh60a_lin[80], rotor_modes=())
+    with pytest.raises(AnalysisError, match="no first flap mode"):
+        flap_states(bare)
+    with pytest.raises(AnalysisError, match="rigid_body_with_flap"):
+        reduce(uh60a_lin[80], keep="rigid_body_flap")

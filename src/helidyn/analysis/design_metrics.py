@@ -38,12 +38,17 @@ class DesignMetrics:
         Smallest on-axis attitude response at 1 s as a fraction of the step.
     off_axis_1s : float
         Largest |off-axis attitude| / |on-axis attitude| at 1 s.
+    peak_off_axis_1s : float
+        Largest |off-axis attitude| over the first second / |on-axis attitude| at 1 s:
+        not smaller than `off_axis_1s`, and not fooled by an off-axis response that
+        happens to cross zero near 1 s.
     """
 
     slowest_root: float
     steady_state_error: float
     on_axis_1s: float
     off_axis_1s: float
+    peak_off_axis_1s: float = math.nan
 
 
 def slowest_root(poles) -> float:
@@ -91,7 +96,7 @@ def design_metrics(design: Design, lin, *, attitudes=("phi", "theta"), command: 
                              off_axis_1s=math.nan)
     dc = np.real(np.asarray(cl(1e-7j)).reshape(cl.noutputs, cl.ninputs))[np.ix_(jo, jc)]
     t = np.linspace(0.0, 1.0, 201)
-    on, off = [], []
+    on, off, peak = [], [], []
     for k, j in enumerate(jc):
         U = np.zeros((cl.ninputs, t.size))
         U[j] = command
@@ -99,8 +104,9 @@ def design_metrics(design: Design, lin, *, attitudes=("phi", "theta"), command: 
         a_on, a_off = y[jo[k], -1], y[jo[1 - k], -1]
         on.append(a_on / command)
         off.append(abs(a_off) / max(abs(a_on), 1e-300))
+        peak.append(float(np.max(np.abs(y[jo[1 - k]]))) / max(abs(a_on), 1e-300))
     return DesignMetrics(slowest_root=root, steady_state_error=float(np.max(np.abs(1.0 - np.diag(dc)))),
-                         on_axis_1s=float(min(on)), off_axis_1s=float(max(off)))
+                         on_axis_1s=float(min(on)), off_axis_1s=float(max(off)), peak_off_axis_1s=float(max(peak)))
 
 
 def _fed_back(design: Design) -> list[int]:

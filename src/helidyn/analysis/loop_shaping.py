@@ -93,6 +93,17 @@ damper on the pedal, heave damping and speed feedback on the collective):
    that every state of the controller means the same at every speed. W1 integrates the
    error, so y = y_ref = r in steady state: the DC gain is exactly I with no prefilter,
    and ε is that of the feedback, as with one degree of freedom.
+7. *A design model with the flap* (``reduce(lin, keep="rigid_body_with_flap")``, 12
+   states). The 8-state model's quasi-steady rotor bounds the crossover to about a
+   quarter of the rotor's frequencies (step 2); with the first flap mode's cyclic
+   coordinates kept, K∞ sees the rotor's lag between cyclic and hub moment and the
+   crossovers can be raised (`crossover=`). The cyclic then reaches the attitudes with
+   relative degree above 2 and a nearly singular C A B, so the feedforward inverts the
+   design model residualised to the rigid-body states (the 8-state model, exactly:
+   residualisation is a Schur complement, and residualising twice is residualising
+   once), and K∞ acts on the error from that reference. The static inner loops of
+   step 1 are set on the same rigid-body derivatives, so only the shaping and K∞
+   differ from the 8-state design at the same crossovers.
 """
 
 from __future__ import annotations
@@ -104,7 +115,7 @@ import numpy as np
 from ..errors import AnalysisError, SynthesisError
 from ..linearize import LinearModel
 from .design import Design, close_loop, frequency_response, loop_margins, plant_matrices
-from .reduction import PILOT_INPUTS
+from .reduction import PILOT_INPUTS, RIGID_BODY
 
 __all__ = ["CROSSOVER", "RHO", "REFERENCE_DAMPING", "FEEDFORWARD_STATES", "SCHEDULED_FEEDFORWARD_STATES",
            "ZERO_DYNAMICS_LIMIT",
@@ -261,10 +272,10 @@ def _gain(Cm, A, B, w):
     return Cm @ np.linalg.solve(1j * w * np.eye(A.shape[0]) - A, B)
 
 
-def _inner_gains(lin, A, B, ii, yaw_bandwidth, heave_bandwidth, speed_zero):
-    """Static inner loops: (K_in, shape (m, n)) from the design model's states to its
-    inputs (pedal: r; collective: w, u), and the speed gain chosen."""
-    S = list(lin.states)
+def _inner_gains(states, A, B, ii, yaw_bandwidth, heave_bandwidth, speed_zero):
+    """Static inner loops: (K_in, shape (m, n)) from the states (names `states`) of the
+    model (A, B) to its inputs (pedal: r; collective: w, u), and the speed gain chosen."""
+    S = list(states)
     for s in ("r", "w", "u", "phi", "theta"):
         if s not in S:
             raise AnalysisError(f"the design model lacks the state {s!r} (reduce to the rigid-body states)")
@@ -335,8 +346,11 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
     Parameters
     ----------
     lin : LinearModel or ReducedModel
-        Design model: the 8-state rigid-body model (`helidyn.reduce(lin)`), states
-        including u, w, r, φ, θ.
+        Design model: the 8-state rigid-body model (`helidyn.reduce(lin)`), or one
+        that also keeps rotor states (``reduce(lin, keep="rigid_body_with_flap")``:
+        the regressing flap, which lets the crossover rise; module notes, step 7).
+        The model-following feedforward inverts its residualisation to the rigid-body
+        states.
     tracked : (str, str)
         The attitudes commanded (roll, pitch), through θ1c and θ1s.
     inputs : sequence of str
@@ -432,7 +446,11 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
     S = list(lin.states)
     n, m = B.shape
     ii = {s: k for k, s in enumerate(inputs)}
-    K_in, ku = _inner_gains(lin, A, B, ii, yaw_bandwidth, heave_bandwidth, speed_zero)
+    # the static inner loops on the rigid-body derivatives (rotor quasi-steady, module notes step 7)
+    A_rb, B_rb, S_rb = _rigid_body_part(A, B, S)
+    K_rb, ku = _inner_gains(S_rb, A_rb, B_rb, ii, yaw_bandwidth, heave_bandwidth, speed_zero)
+    K_in = np.zeros((m, n))
+    K_in[:, [S.index(s) for s in S_rb]] = K_rb
     loops = {"r": "theta_t", "w": "theta_0", "u": "theta_0"}  # state fed back: through which control
     meas = [s for s in ("phi", "theta", "r", "w", "u") if s in tracked or loops.get(s) in ii]
     cyc = [ii["theta_1c"], ii["theta_1s"]]
@@ -461,7 +479,8 @@ def design_loop_shaping(lin: LinearModel, *, tracked=("phi", "theta"), inputs=PI
         AK, BK, CK, DK = _reduced((AK, BK, CK, DK), order)
         extra = {"gamma_factor": gamma_factor}
         if model_following:
-            ff, carried, zeros = _feedforward_by_rule(Aa, Ba, S, reference_model(wcs, reference_damping), candidates)
+            ff, carried, zeros = _feedforward_by_rule(*_rigid_body_part(Aa, Ba, S),
+                                                      reference_model(wcs, reference_damping), candidates)
             command = (np.zeros((AK.shape[0], len(tracked))), np.zeros((2, len(tracked))), ff)
             extra |= {"model_following": True, "reference_damping": reference_damping,
                       "feedforward": dict(zip("ABCD", ff)), "feedforward_states": carried,
@@ -641,6 +660,27 @@ def _controller(AK, BKr, BKy, CK, DKr, DKy, A1, B1, C1, W1out, K_in, states, mea
                       inputs=[f"{s}_cmd" for s in tracked] + meas, outputs=list(inputs),
                       states=[f"ff{i}" for i in range(nf)] + [f"kinf{i}" for i in range(nk)]
                       + [f"w1_{i}" for i in range(n1)])
+
+
+def _rigid_body_part(Aa, Bc, states):
+    """(A, B, states) of the design model residualised to the rigid-body states
+    `RIGID_BODY` (quasi-steady rotor, Padfield §5.2; the Schur complement, as
+    `helidyn.reduce`), or as given if it has no others; B may hold any inputs. States nothing depends on (the
+    heading) drop out exactly."""
+    S = list(states)
+    if all(s in RIGID_BODY for s in S):
+        return Aa, Bc, tuple(S)
+    missing = [s for s in RIGID_BODY if s not in S]
+    if missing:
+        raise AnalysisError(f"a design model with rotor states needs every rigid-body state; it lacks {missing}")
+    k1 = [S.index(s) for s in RIGID_BODY]
+    k2 = [i for i in range(len(S)) if i not in k1 and np.any(Aa[:, i] != 0.0)]
+    A, B = Aa[np.ix_(k1, k1)], Bc[k1]
+    if k2:
+        X = np.linalg.solve(Aa[np.ix_(k2, k2)], np.hstack([Aa[np.ix_(k2, k1)], Bc[k2]]))
+        A = A - Aa[np.ix_(k1, k2)] @ X[:, : len(k1)]
+        B = B - Aa[np.ix_(k1, k2)] @ X[:, len(k1):]
+    return A, B, RIGID_BODY
 
 
 def _feedforward_by_rule(Aa, Bc, states, reference, candidates=FEEDFORWARD_STATES):

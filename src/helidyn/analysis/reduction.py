@@ -32,7 +32,7 @@ from ..errors import AnalysisError, AnalysisTypeError
 from ..linear_system import LinearSystem, register, stored
 
 __all__ = ["ReducedModel", "reduce", "refer_to_aircraft_cg", "frequency_response_error", "modal_state_names",
-           "RIGID_BODY", "RIGID_BODY_WITH_HEADING", "PILOT_INPUTS"]
+           "RIGID_BODY", "RIGID_BODY_WITH_HEADING", "PILOT_INPUTS", "flap_states"]
 
 #: Padfield's 8-state rigid-body order (App. 4B).
 RIGID_BODY = ("u", "w", "q", "theta", "v", "p", "phi", "r")
@@ -153,18 +153,42 @@ def frequency_response_error(full: LinearSystem, A, B, C, D, *, outputs, inputs=
     return float(err[k] / sig.max()), float(w[k])
 
 
+def flap_states(lin: LinearSystem) -> tuple[str, ...]:
+    """The cyclic multiblade coordinates of the first flap mode and their rates (the
+    regressing and advancing flap; e.g. ("q2_1c", "q2_1s", "qd2_1c", "qd2_1s") on the
+    UH-60A, whose first mode is the lag mode), from the model's ``rotor_modes``.
+
+    Raises
+    ------
+    AnalysisError
+        If the model names no flap mode or lacks its cyclic coordinates.
+    """
+    modes = tuple(getattr(lin, "rotor_modes", ()) or ())
+    if "flap1" not in modes:
+        raise AnalysisError(f"the model names no first flap mode (its rotor modes: {modes or 'none'})")
+    k = modes.index("flap1") + 1
+    names = (f"q{k}_1c", f"q{k}_1s", f"qd{k}_1c", f"qd{k}_1s")
+    missing = [s for s in names if s not in lin.states]
+    if missing:
+        raise AnalysisError(f"the model lacks the flap coordinates {missing}")
+    return names
+
+
+_KEEP_CHOICES = "'rigid_body', 'rigid_body_with_heading', 'rigid_body_with_flap' or a list of state names"
+
+
 def _keep_list(lin: LinearSystem, keep) -> list[str]:
     if isinstance(keep, str):
         table = {"rigid_body": RIGID_BODY, "rigid_body_with_heading": RIGID_BODY_WITH_HEADING}
+        if keep == "rigid_body_with_flap":
+            table[keep] = RIGID_BODY + flap_states(lin)
         if keep not in table:
-            raise AnalysisError(f"keep must be 'rigid_body', 'rigid_body_with_heading' or a list of state names; "
-                                f"got {keep!r}")
+            raise AnalysisError(f"keep must be {_KEEP_CHOICES}; got {keep!r}")
         keep = table[keep]
     try:
         keep = list(keep)
     except TypeError:
-        raise AnalysisError(f"keep must be 'rigid_body', 'rigid_body_with_heading' or a list of state names; got "
-                            f"{keep!r}") from None
+        raise AnalysisError(f"keep must be {_KEEP_CHOICES}; got {keep!r}") from None
     if not keep or len(set(keep)) != len(keep):
         raise AnalysisError(f"keep must name each kept state once, at least one; got {keep}")
     missing = [s for s in keep if s not in lin.states]
@@ -180,10 +204,11 @@ def reduce(lin: LinearSystem, *, keep="rigid_body", method: str = "residualize",
     Parameters
     ----------
     lin : LinearSystem
-    keep : "rigid_body", "rigid_body_with_heading" or sequence of str
+    keep : "rigid_body", "rigid_body_with_heading", "rigid_body_with_flap" or sequence of str
         States kept, in the order given ("rigid_body" is Padfield's
-        [u w q θ v p φ r]), for residualisation and truncation; for balanced and modal
-        reduction they are the outputs.
+        [u w q θ v p φ r]; "rigid_body_with_flap" adds the first flap mode's cyclic
+        coordinates and rates, `flap_states`), for residualisation and truncation; for
+        balanced and modal reduction they are the outputs.
     method : {"residualize", "truncate", "balanced", "modal"}
     order : int, optional
         "balanced": states of the balanced model (default: as many as `keep`);

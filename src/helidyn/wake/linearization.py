@@ -92,8 +92,12 @@ def wake_inflow_sensitivity(model, wake_trim, *, scales, geometry: str = "relaxe
         tangent's steps are 1e-5 of them.
     geometry : {"relaxed", "frozen"}
     tolerance : float
-        Relative residual of each column's linear solve (1e-4: the inflow to about 1e-4 of
-        the column; GMRES reaches it in 20–45 products in hover).
+        Relative residual of each column's linear solve (1e-4: the linear model's
+        eigenvalues to about 4e-4, measured between two solvers that both reach it; a
+        column's inflow to 2e-2 at worst, 3e-4 in the median). The columns share one
+        Jacobian and a recycled Krylov space (`helidyn.wake.periodic`): UH-60A hover,
+        15°, 3 turns, 25 products on the first column and 0–7 from the twentieth on,
+        311 in all (1119 without recycling).
     progress : bool
 
     Returns

@@ -27,7 +27,8 @@ own rate is set by the slowest mode of the circulation loop.
 
     J δz = −F_κ δκ,     F_κ δκ ≈ [F(z; κ + εδκ) − F(z; κ)]/ε,
 
-one linear solve per column, not a nonlinear re-solve; the inflow it induces at the
+one linear solve per column, not a nonlinear re-solve (the solves share one J, so each
+starts from the Krylov space of the ones before it: `_RecycledSpace`); the inflow it induces at the
 blade elements is δλ_w ≈ [λ_w(z + εδz; κ + εδκ) − λ_w(z; κ)]/ε. With the geometry
 frozen (``frozen_geometry=True``) r stays at the solution's and only (Γ, λ_nw)
 respond: the circulation through the influence of the fixed vortex lines. That system
@@ -82,6 +83,80 @@ class TangentResult:
     residual: float
 
 
+class _RecycledSpace:
+    """Krylov subspace recycling for the tangent's solves, which all have the same J
+    (GCRO, de Sturler, J. Comput. Appl. Math. 67, 1996; Parks, de Sturler et al., SIAM J.
+    Sci. Comput. 28(5), 2006, keep a deflation space across a sequence of systems).
+
+    Every product J v of the earlier solves is kept as a pair (Y, Q = J Y), Q orthonormal
+    (modified Gram–Schmidt, twice). A new system J x = b is split as
+    x = Y Qᵀ (b − J e) + e with e from GMRES on (I − Q Qᵀ) J e = (I − Q Qᵀ) b, so GMRES
+    only works on the part of b the earlier solves did not reach, and its products join
+    the space. Measured (UH-60A hover, 15°, 3 turns, the 49 columns of the free-wake
+    linear model): 25 products on the first column, about 6 from the twentieth on.
+    Kept up to `limit` pairs (memory: 2 · limit · size floats). A product whose part
+    outside the space is below `independence` of its norm is not kept: the products are
+    central differences, accurate to about 1e-8 of their norm, and dividing by such a
+    remainder would put that error into Y (a 1e-11 remainder made the next column's
+    residual 0.45)."""
+
+    def __init__(self, limit: int = 800, independence: float = 1e-6):
+        self.limit = int(limit)
+        self.independence = float(independence)
+        self.Q = self.Y = None
+
+    @property
+    def size(self) -> int:
+        """Pairs kept."""
+        return 0 if self.Q is None else self.Q.shape[1]
+
+    def _add(self, pairs) -> None:
+        for v, jv in pairs:
+            if self.size >= self.limit:
+                return
+            before = float(np.linalg.norm(jv))
+            if self.Q is not None:
+                for _ in range(2):
+                    c = self.Q.T @ jv
+                    jv, v = jv - self.Q @ c, v - self.Y @ c
+            norm = float(np.linalg.norm(jv))
+            if not norm > self.independence * before:  # what is left is the products' difference error
+                continue
+            q, y = (jv / norm)[:, None], (v / norm)[:, None]
+            self.Q = q if self.Q is None else np.hstack([self.Q, q])
+            self.Y = y if self.Y is None else np.hstack([self.Y, y])
+
+    def solve(self, operator, b, rtol: float, max_products: int, gmres_solve):
+        """(x, products) with ‖J x − b‖ ≲ `rtol` ‖b‖; `gmres_solve` is
+        `PeriodicWake._gmres`."""
+        pairs = []
+
+        def matvec(v):
+            v = np.array(np.ravel(v), dtype=float)
+            jv = np.asarray(operator.matvec(v), dtype=float)
+            pairs.append((v, jv.copy()))  # GMRES orthogonalises its product in place
+            return jv
+
+        if self.Q is None:
+            x, n = gmres_solve(LinearOperator(operator.shape, matvec=matvec, dtype=float), b, rtol, max_products)
+        else:
+            Q, Y = self.Q, self.Y
+            r0 = b - Q @ (Q.T @ b)
+            reached = float(np.linalg.norm(r0)) / float(np.linalg.norm(b))
+            x, n = Y @ (Q.T @ b), 0
+            if reached > rtol:
+                def projected(v):
+                    jv = matvec(v)
+                    return jv - Q @ (Q.T @ jv)
+
+                e, n = gmres_solve(LinearOperator(operator.shape, matvec=projected, dtype=float), r0,
+                                   rtol / reached, max_products)
+                x = x + e - Y @ (Q.T @ matvec(e))
+                n += 1
+        self._add(pairs)
+        return x, n
+
+
 class PeriodicWake:
     """The periodic wake equations F(z; κ) = 0 of one `WakeProblem` (module notes).
 
@@ -112,6 +187,7 @@ class PeriodicWake:
         self.gamma_scale = max(float(np.max(np.abs(self.circulation))), 1e-12)
         self._n_r = 0 if self.frozen_geometry else self.geometry.size
         self._cache = self._lu = None
+        self._recycled = _RecycledSpace()
 
     @classmethod
     def of_solution(cls, model, solution, kinematics, *, frozen_geometry: bool = False) -> "PeriodicWake":
@@ -255,6 +331,7 @@ class PeriodicWake:
             raise WakeNewtonError(f"periodic wake: {failure}")
         self.geometry, self.circulation, self.near_wake_inflow = self.unpack(z)
         self._cache = self._lu = None
+        self._recycled = _RecycledSpace()
         return history
 
     def _continuation(self, tolerance: float, max_steps: int, gmres_tolerance: float, max_products: int,
@@ -366,7 +443,7 @@ class PeriodicWake:
 
             dz, n_it, res = lu_solve(self._factored(z, opposite is not None), rhs), 0, 0.0
         else:
-            dz, n_it = self._gmres(op, rhs, tolerance, max_products)
+            dz, n_it = self._recycled.solve(op, rhs, tolerance, max_products, self._gmres)
             res = float(np.linalg.norm(op.matvec(dz) - rhs) / norm)
             if not res <= 10.0 * tolerance:
                 raise WakeNewtonError(f"wake tangent: GMRES reached a relative residual of {res:.1e} in {n_it} "
