@@ -23,7 +23,10 @@ tables.
 With ``--free-wake`` also "MF central model": the model-following design on the
 central model of the speed's inflow models (the mean of the reduced dynamic-inflow and
 free-wake models, and the K_R model up to 20 kt, where GenHel uses it), a design for
-every inflow model at once.
+every inflow model at once; and "MF inflow set": the model-following design on the
+dynamic-inflow model at the crossover `design_for_models` chooses for those models
+(stable with exact tracking on each, the smallest largest peak off-axis response over
+the first second among the crossover scales tried).
 
 ``--cache DIR`` keeps the linear models in DIR (``dyn_<kt>.npz``, ``kr_<kt>.npz``,
 ``fw_<kt>.npz``).
@@ -44,7 +47,8 @@ import numpy as np
 from helidyn import (FlightCondition, LinearModel, Model, design_hinf, design_lqr, linearize, load_aircraft, reduce,
                      trim, trim_with_wake)
 from helidyn.analysis.design_metrics import design_metrics, design_nu_gap, generalized_margin
-from helidyn.analysis.loop_shaping import design_loop_shaping
+from helidyn.analysis.loop_shaping import CROSSOVER, design_loop_shaping
+from helidyn.analysis.model_set import design_for_models
 from helidyn.analysis.robustness import leak_integrators, nu_gap
 from helidyn.report.pdf import GENHEL_WAKE_CURVATURE_LIMIT_KT, text_page, write_pdf
 from helidyn.units import KNOT
@@ -109,13 +113,16 @@ def central_model(reduced):
                                B=np.mean([np.asarray(r.B) for r in reduced], axis=0))
 
 
-def designs(full, central=None):
+def designs(full, central=None, model_set=None):
     """The designs on the models reduced from `full` (and the model-following design on
-    `central`, where given); a str where one fails."""
+    `central`, and the one `design_for_models` chooses for the models of `model_set`,
+    where given); a str where one fails."""
     red, red9 = reduce(full), reduce(full, keep="rigid_body_with_heading")
     out = {}
     central_design = (("MF central model", lambda: design_loop_shaping(central, model_following=True)),) \
         if central is not None else ()
+    if model_set is not None:
+        central_design += (("MF inflow set", lambda: design_for_models(red, model_set).design),)
     for name, build in (("loop shaping", lambda: design_loop_shaping(red)),
                         ("loop shaping 2-DOF", lambda: design_loop_shaping(red, degrees_of_freedom=2)),
                         ("loop shaping MF", lambda: design_loop_shaping(red, model_following=True)),
@@ -156,11 +163,13 @@ def run(speeds_kt, cache=None, *, free_wake=False, smoke=False):
         full, full_kr = lins["dyn"], lins["kr"]
         red_kr = reduce(full_kr)
         red9_kr = reduce(full_kr, keep="rigid_body_with_heading")
-        central = None
+        central = model_set = None
         if "fw" in lins:  # every inflow model of this speed: dynamic inflow, the free wake, K_R where GenHel has it
-            models = [full, lins["fw"]] + ([full_kr] if kt <= GENHEL_WAKE_CURVATURE_LIMIT_KT else [])
-            central = central_model([reduce(m) for m in models])
-        for name, d in designs(full, central).items():
+            model_set = {"dynamic inflow": full, "free wake": lins["fw"]}
+            if kt <= GENHEL_WAKE_CURVATURE_LIMIT_KT:
+                model_set["K_R"] = full_kr
+            central = central_model([reduce(m) for m in model_set.values()])
+        for name, d in designs(full, central, model_set).items():
             if isinstance(d, str):
                 rows.append((kt, name, d))
                 continue
@@ -174,8 +183,9 @@ def run(speeds_kt, cache=None, *, free_wake=False, smoke=False):
             slow_red_kr = design_metrics(d, other).slowest_root
             row = dict(eps=eps, gap_shaped=gap_s, pm=d.margins.phase_margin, gm=d.margins.gain_margin,
                        design=max(d.closed_loop_eigenvalues.real), full=m.slowest_root, full_kr=m_kr.slowest_root,
-                       red_kr=slow_red_kr, sse=m.steady_state_error, on=m.on_axis_1s, off=m.off_axis_1s, b=b,
-                       gap=gap)
+                       red_kr=slow_red_kr, sse=m.steady_state_error, on=m.on_axis_1s, off=m.off_axis_1s,
+                       peak=m.peak_off_axis_1s, b=b, gap=gap,
+                       scale=d.weights["crossover"]["phi"] / CROSSOVER["phi"] if "crossover" in d.weights else math.nan)
             if "fw" in lins:
                 row["fw"] = _on_free_wake(d, name, lins["fw"])
             rows.append((kt, name, row))
@@ -189,16 +199,17 @@ def _on_free_wake(d, name, full_fw) -> dict:
     red_fw = reduce(full_fw, keep="rigid_body_with_heading" if name == "LQR" else "rigid_body")
     m = design_metrics(d, full_fw)
     return dict(gap=design_nu_gap(d, d.plant, red_fw), full=m.slowest_root, sse=m.steady_state_error, on=m.on_axis_1s,
-                off=m.off_axis_1s, red=design_metrics(d, red_fw).slowest_root)
+                off=m.off_axis_1s, peak=m.peak_off_axis_1s, red=design_metrics(d, red_fw).slowest_root)
 
 
 def tables(rows):
     lines = ["Designs per speed (UH-60A, sea level). Margins per loop in the order theta_0, theta_1c, theta_1s,",
              "theta_t (loop broken at each control, the others closed). Slowest root [1/s]: design model, full",
              "61-state model, full model with wake curvature K_R = 1.5. SS err: max |1 - T_ii(0)| of the phi, theta",
-             "commands on the full model; on/off @1s: on-axis fraction and off-axis ratio at 1 s.", ""]
+             "commands on the full model; on/off @1s: on-axis fraction and off-axis ratio at 1 s; peak: the",
+             "largest off-axis attitude over the first second over the on-axis one at 1 s.", ""]
     hdr = (f"{'kt':>4} {'design':<18} {'eps':>5} {'PM [deg]':>19} {'GM [dB]':>23} {'design':>8} {'full':>8} "
-           f"{'full KR':>8} {'SS err':>7} {'on@1s':>6} {'off@1s':>6}")
+           f"{'full KR':>8} {'SS err':>7} {'on@1s':>6} {'off@1s':>6} {'peak':>5}")
     lines += [hdr, "-" * len(hdr)]
     fmt = lambda v: " ".join(f"{x:4.0f}" if np.isfinite(x) else " inf" for x in v)  # noqa: E731
     fmtg = lambda v: " ".join(f"{x:5.1f}" if np.isfinite(x) else "  inf" for x in v)  # noqa: E731
@@ -207,7 +218,8 @@ def tables(rows):
             lines.append(f"{kt:4g} {name:<18} failed: {r[:90]}")
             continue
         lines.append(f"{kt:4g} {name:<18} {r['eps']:5.3f} {fmt(r['pm']):>19} {fmtg(r['gm']):>23} {r['design']:8.4f} "
-                     f"{r['full']:8.4f} {r['full_kr']:8.4f} {r['sse']:7.1e} {r['on']:6.2f} {r['off']:6.2f}")
+                     f"{r['full']:8.4f} {r['full_kr']:8.4f} {r['sse']:7.1e} {r['on']:6.2f} {r['off']:6.2f} "
+                     f"{r['peak']:5.2f}")
     lines += ["", "Robustness to the inflow model: nu-gap between the 8-state (LQR: 9-state) models with dynamic",
               "inflow and with wake curvature, as each design's feedback sees them (scaled), beside its b_P,K;",
               "loop shaping also on its shaped plant, beside eps. Stable on the K_R model if gap < b (sufficient).",
@@ -234,14 +246,19 @@ def free_wake_table(rows) -> list[str]:
     lines = ["", "On the free-wake linear model (Theodore 2000 Sec. 4.2: no inflow states, the wake re-relaxed",
              "through its tangent): nu-gap from the design model to the reduced free-wake model as the feedback",
              "sees them, beside b_P,K (gap < b: stable on it, sufficient); slowest root on the reduced and on the",
-             "full free-wake model [1/s]; SS err and on/off-axis at 1 s on the full free-wake model.", ""]
+             "full free-wake model [1/s]; SS err, on/off-axis at 1 s and the peak off-axis over the first second",
+             "on the full free-wake model. 'MF inflow set': the model-following design at the crossover",
+             "design_for_models chooses for the speed's inflow models (dynamic inflow, free wake, and K_R to",
+             "20 kt): stable with exact tracking on each, the smallest largest peak off-axis over them;",
+             "crossover scale (x CROSSOVER) per speed: "
+             + ", ".join(f"{kt:g} kt x{r['scale']:g}" for kt, name, r in rows if name == "MF inflow set"), ""]
     hdr = (f"{'kt':>4} {'design':<18} {'gap':>6} {'b_PK':>6} {'gap<b':>6} {'red FW':>8} {'full FW':>8} {'SS err':>7} "
-           f"{'on@1s':>6} {'off@1s':>6}")
+           f"{'on@1s':>6} {'off@1s':>6} {'peak':>5}")
     lines += [hdr, "-" * len(hdr)]
     for kt, name, r in rows:
         f = r["fw"]
         lines.append(f"{kt:4g} {name:<18} {f['gap']:6.3f} {r['b']:6.3f} {str(f['gap'] < r['b']):>6} {f['red']:8.4f} "
-                     f"{f['full']:8.4f} {f['sse']:7.1e} {f['on']:6.2f} {f['off']:6.2f}")
+                     f"{f['full']:8.4f} {f['sse']:7.1e} {f['on']:6.2f} {f['off']:6.2f} {f['peak']:5.2f}")
     return lines
 
 

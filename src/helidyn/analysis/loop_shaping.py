@@ -103,7 +103,12 @@ damper on the pedal, heave damping and speed feedback on the collective):
    residualisation is a Schur complement, and residualising twice is residualising
    once), and K∞ acts on the error from that reference. The static inner loops of
    step 1 are set on the same rigid-body derivatives, so only the shaping and K∞
-   differ from the 8-state design at the same crossovers.
+   differ from the 8-state design at the same crossovers. Measured on the UH-60A
+   (dynamic inflow, K_R = 1.5 and the thesis's free wake, full models, hover and
+   40 kt): raising the crossovers to 1.5–2.5 times `CROSSOVER` keeps every loop stable
+   but does not lower the peak off-axis response over the first second on the other
+   inflow models (hover free wake 0.31–0.37, 40 kt 0.29–0.63), so the default stays
+   the 8-state model at `CROSSOVER`.
 """
 
 from __future__ import annotations
