@@ -50,7 +50,8 @@ from helidyn.analysis.design_metrics import design_metrics, design_nu_gap, gener
 from helidyn.analysis.loop_shaping import CROSSOVER, design_loop_shaping
 from helidyn.analysis.model_set import design_for_models
 from helidyn.analysis.robustness import leak_integrators, nu_gap
-from helidyn.report.pdf import GENHEL_WAKE_CURVATURE_LIMIT_KT, text_page, write_pdf
+from helidyn.report.layout import text_pages
+from helidyn.report.pdf import GENHEL_WAKE_CURVATURE_LIMIT_KT, write_pdf
 from helidyn.units import KNOT
 from helidyn.wake import forward_flight_wake_options
 
@@ -335,8 +336,8 @@ def main(argv=None) -> int:
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     write_pdf(os.fspath(out / "loop_shaping_uh60a.pdf"),
-              [figure(rows),
-               text_page("UH-60A attitude designs: loop shaping, mixed sensitivity, LQR", lines, fontsize=6.5)])
+              [figure(rows)] + text_pages("UH-60A attitude designs: loop shaping, mixed sensitivity, LQR", lines,
+                                          per_page=64, fontsize=7.5))
     return 0
 
 
