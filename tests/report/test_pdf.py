@@ -92,6 +92,36 @@ def test_wake_linear_page_is_drawn_within_the_page():
     plt.close("all")
 
 
+
+def test_inflow_models_page_is_drawn_within_the_page():
+    """The six-inflow-model page on made-up models: eigenvalue map, four rate responses,
+    the off-axis bars with signs; nothing outside the page, no small type; and a page
+    that says why when fewer than two models were built."""
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from helidyn.analysis.compare import LinearComparison
+    from helidyn.report.inflow_models import LABELS, InflowModels, inflow_models_page
+
+    models = {label: _fake_lin(0.1 * k) for k, label in enumerate(LABELS)}
+    comparison = LinearComparison(labels=LABELS, names=("roll subsidence",),
+                                  eigenvalues=np.array([[-1.0 - 0.1 * k for k in range(6)]], dtype=complex),
+                                  off_axis={"q/p, lateral cyclic": tuple(0.1 * k - 0.2 for k in range(6)),
+                                            "p/q, longitudinal cyclic": tuple(0.5 - 0.1 * k for k in range(6))},
+                                  time=1.0)
+    im = InflowModels(speed_kt=80.0, models=models, seconds={"free wake": 51.0, "frozen geometry": 14.0},
+                      comparison=comparison, identified=SimpleNamespace(fit_error=[0.05], pitt_peters_error=[0.23]))
+    fig = inflow_models_page("test", im)
+    _check_page(fig)
+    assert len(fig.axes) == 6
+    lonely = InflowModels(speed_kt=0.0, models={"dynamic inflow": models["dynamic inflow"]},
+                          failed={"free wake": "the wake did not converge"})
+    fig = inflow_models_page("test", lonely)
+    _check_page(fig)
+    assert "the wake did not converge" in fig.axes[0].texts[0].get_text()
+    plt.close("all")
+
 def test_loop_shaping_pages_are_drawn_within_the_page():
     """The loop-shaping pages on made-up designs: singular values and steps, the
     margins table, b_PK against the ν-gap; nothing outside the page, no small type."""
@@ -191,7 +221,7 @@ def test_loop_shaping_analysis_at_80_kt(uh60a_aircraft, uh60a_trims, uh60a_lin, 
     import helidyn.analysis.synthesis as synthesis
     from helidyn import reduce
     from helidyn.errors import SynthesisError
-    from helidyn.report.pdf import _loop_shaping
+    from helidyn.report.pdf import _kr_models, _loop_shaping
 
     def no_hinf(*args, **kwargs):
         raise SynthesisError("not computed in this test")
@@ -202,7 +232,7 @@ def test_loop_shaping_analysis_at_80_kt(uh60a_aircraft, uh60a_trims, uh60a_lin, 
     # the dynamic-inflow model itself stands in for the free-wake one: its ν-gap must be 0
     # and every design's measures on it those on dynamic inflow
     ls = _loop_shaping(uh60a_aircraft, (80.0,), [uh60a_trims[80]], [lin], 0, lqr, "no H-infinity design",
-                       "dynamic", 0.0, free_wake={80.0: lin})
+                       "dynamic", free_wake={80.0: lin}, kr_models=_kr_models(uh60a_aircraft, (80.0,), [uh60a_trims[80]], 0.0))
     assert ls.designs[80.0, "H∞ mixed sensitivity"].design == "not computed in this test"
     assert ls.kr_speeds == (80.0,) and np.isfinite(ls.kr_open_loop[80.0])
     for name in ("loop shaping", "LQR"):

@@ -6,9 +6,22 @@ import math
 
 import numpy as np
 
-__all__ = ["plot_closed_loop_response", "plot_eigenvalue_comparison"]
+__all__ = ["bode", "plot_closed_loop_response", "plot_eigenvalue_comparison"]
 
 DEG = 180.0 / math.pi
+
+
+def bode(lin, out: str, inp: str, w: np.ndarray):
+    """Gain [dB] and phase [deg] of state `out` after input `inp` of a linear model at
+    the frequencies `w` [rad/s], shape (len(w),) each; the low-frequency phase in
+    [−180°, 180°]."""
+    A, B = lin.A, lin.B
+    i, j = lin.states.index(out), lin.inputs.index(inp)
+    eye = np.eye(A.shape[0])
+    g = np.array([np.linalg.solve(1j * wk * eye - A, B[:, j])[i] for wk in w])
+    ph = np.degrees(np.unwrap(np.angle(g)))
+    ph -= 360.0 * np.round(ph[0] / 360.0)
+    return 20 * np.log10(np.maximum(np.abs(g), 1e-300)), ph
 
 
 def plot_closed_loop_response(ax, response, name: str, *, fontsize: float = 8.0):

@@ -53,6 +53,8 @@ import numpy as np
 
 from ..errors import ReportError
 from ..units import INCH, KNOT, POUND
+from .figures import bode as _bode
+from .inflow_models import inflow_models, inflow_models_page
 from .layout import A4, MIN_FONTSIZE, _frequency_axis, _page, _suptitle, _wrap, text_page
 from .schedule import schedule_analysis, schedule_page
 
@@ -196,16 +198,6 @@ def write_pdf(path, figures) -> int:
     for f in figures:
         plt.close(f)
     return len(figures)
-
-
-def _bode(lin, out: str, inp: str, w: np.ndarray):
-    A, B = lin.A, lin.B
-    i, j = lin.states.index(out), lin.inputs.index(inp)
-    eye = np.eye(A.shape[0])
-    g = np.array([np.linalg.solve(1j * wk * eye - A, B[:, j])[i] for wk in w])
-    ph = np.degrees(np.unwrap(np.angle(g)))
-    ph -= 360.0 * np.round(ph[0] / 360.0)  # the low-frequency phase in [−180°, 180°]
-    return 20 * np.log10(np.maximum(np.abs(g), 1e-300)), ph
 
 
 def build_report(aircraft: str = "uh60a", *, speeds_kt=(0.0, 40.0, 80.0, 120.0), out: str = "reports/uh60a.pdf",
@@ -396,12 +388,13 @@ def _analyse(ac, model, speeds_kt, inflow: str, altitude: float, step) -> _Resul
     hinf = _hinf(lins[k_mid], lqr.cmd)
     dynamic = inflow == "dynamic"
     inflow_cases = _inflow_cases(model, speeds_kt, trims) if dynamic else []
-    wake_linear = _wake_linear(model, speeds_kt, trims, lins, lqr.design, k_mid) if dynamic else []
+    kr_models = _kr_models(ac, speeds_kt, trims, altitude) if dynamic else ({}, [])
+    wake_linear = _wake_linear(model, speeds_kt, trims, lins, lqr.design, k_mid, kr_models[0]) if dynamic else []
     bo105 = _bo105_eigenvalues(ac) if _is_bo105(ac) else None
     genhel = _genhel(ac, inflow) if ac.name.lower() == "uh60a" else None
     hq = _handling(speeds_kt, lins)
     free_wake = {s: what[2] for s, wt, what in wake_linear if wt is not None}
-    loop_shaping = _loop_shaping(ac, speeds_kt, trims, lins, k_mid, lqr, hinf, inflow, altitude, free_wake)
+    loop_shaping = _loop_shaping(ac, speeds_kt, trims, lins, k_mid, lqr, hinf, inflow, free_wake, kr_models)
     step("control")
     schedule = schedule_analysis(model)
     step("schedule")
@@ -543,10 +536,12 @@ def _inflow_cases(model, speeds_kt, trims) -> list:
     return cases
 
 
-def _wake_linear(model, speeds_kt, trims, lins, design, k_mid: int) -> list:
+def _wake_linear(model, speeds_kt, trims, lins, design, k_mid: int, kr: dict | None = None) -> list:
     """Linear models with the free wake (`trim_with_wake`) in hover and at the speed
     nearest 80 kt (if 60 kt or more), against the dynamic-inflow ones; the LQR design
-    closed around the free-wake model at the design speed."""
+    closed around the free-wake model at the design speed; and the six inflow models of
+    the condition (`helidyn.report.inflow_models`, with the K_R models `kr` {kt:
+    LinearModel})."""
     from .. import linearize
     from ..analysis.compare import compare_linear
     from ..analysis.synthesis import evaluate
@@ -568,7 +563,8 @@ def _wake_linear(model, speeds_kt, trims, lins, design, k_mid: int) -> list:
             continue
         lin_w = linearize(wt.model, wt.trim, compare=False)  # as every linearization of the report
         poles = np.asarray(evaluate(design, lin_w).poles()) if k == k_mid else None
-        rows.append((speeds_kt[k], wt, (compare_linear(lins[k], lin_w), poles, lin_w)))
+        six = inflow_models(speeds_kt[k], wt, lins[k], (kr or {}).get(speeds_kt[k]), lin_w)
+        rows.append((speeds_kt[k], wt, (compare_linear(lins[k], lin_w), poles, lin_w, six)))
     return rows
 
 
@@ -785,14 +781,16 @@ def _kr_models(ac, speeds_kt, trims, altitude: float) -> tuple[dict, list]:
     return out, failed
 
 
-def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str, altitude: float,
-                  free_wake: dict | None = None) -> _LoopShaping:
+def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str, free_wake: dict | None = None,
+                  kr_models: tuple = ({}, [])) -> _LoopShaping:
     """Loop shaping (`design_loop_shaping`) and LQR at each speed and the H∞ mixed
     sensitivity at the design speed, on the reduced models, closed around the full ones
     and around the other inflow models: wake curvature (dynamic inflow only) at each
     speed and the free wake where `free_wake` ({kt: LinearModel}) has one; the ν-gap
     to each beside b_{P,K}. The report's own LQR and H∞ designs are reused at the design
-    speed (an H∞ synthesis at each speed would add several seconds a speed)."""
+    speed (an H∞ synthesis at each speed would add several seconds a speed).
+    `kr_models` is `_kr_models`' ({kt: LinearModel}, failures), built once for the
+    report."""
     import time
     import warnings
 
@@ -802,7 +800,7 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
     from ..analysis.synthesis import design_hinf, design_lqr
 
     start = time.perf_counter()
-    kr, failed = _kr_models(ac, speeds_kt, trims, altitude) if inflow == "dynamic" else ({}, [])
+    kr, failed = kr_models
     w = np.logspace(-2, 2, 300)
     t = np.linspace(0.0, 6.0, 301)
     designs, sigma, steps = {}, {}, {}
@@ -892,6 +890,9 @@ def _figures(r: _Results) -> list:
         sections.append(("validation: UH-60A against Sikorsky's GenHel", [genhel_page(*r.genhel[:2], **r.genhel[2])]))
     sections += [("inflow: Pitt-Peters against the free-vortex wake", [_inflow_page(r)]),
                  ("linear models with the free wake", [_wake_linear_page(r)])]
+    six = [what[3] for _, wt, what in r.wake_linear if wt is not None]
+    if six:
+        sections.append(("six inflow models side by side", [inflow_models_page(r.ac.name, im) for im in six]))
     return [_title_page(r, contents(sections))] + [f for _, figs in sections for f in figs]
 
 
