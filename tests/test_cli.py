@@ -102,7 +102,7 @@ def test_report_command(tmp_path, capsys):
     tests/report/test_pdf.py."""
     pdf = tmp_path / "r.pdf"
     assert main(["report", "--aircraft", "uh60a", "--speeds-kt", "0,80", "--out", str(pdf), "--quiet"]) == 0
-    assert "17 pages" in capsys.readouterr().out
+    assert "19 pages" in capsys.readouterr().out
     data = pdf.read_bytes()
     assert data.startswith(b"%PDF") and len(re.findall(rb"/Type\s*/Page\b(?!s)", data)) == 17
 

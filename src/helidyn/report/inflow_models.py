@@ -117,18 +117,23 @@ def _style(label: str):
 
 
 def _eigenvalue_map(ax, im: InflowModels) -> None:
+    from matplotlib.lines import Line2D
+
+    handles = []
     for label, lin in im.models.items():
-        _, marker, colour = _style(label)
+        style, marker, colour = _style(label)
         ev = np.linalg.eigvals(lin.A)
         ev = ev[(np.abs(ev) > 1e-6) & (np.abs(ev) < 12.0) & (ev.imag >= 0.0)]
-        ax.plot(ev.real, ev.imag, marker, mfc="none", color=colour, ms=6, label=label)
+        ax.plot(ev.real, ev.imag, marker, mfc="none", color=colour, ms=6)
+        # one legend for the page: each model's marker here and its line in the responses
+        handles.append(Line2D([], [], color=colour, marker=marker, mfc="none", linestyle=style, lw=1.2, label=label))
     ax.axvline(0.0, color="k", lw=0.8)
     ax.axhline(0.0, color="k", lw=0.5)
     ax.set_xlabel("real [1/s]", fontsize=8)
     ax.set_ylabel("imaginary [rad/s]", fontsize=8)
     ax.tick_params(labelsize=7)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=7, ncol=3, loc="upper left")
+    ax.legend(handles=handles, fontsize=7, ncol=3, loc="upper left", handlelength=3.5)
 
 
 def _rate_responses(axes, im: InflowModels) -> None:
@@ -170,8 +175,9 @@ def _off_axis_bars(ax, im: InflowModels) -> None:
     ax.grid(True, axis="y", alpha=0.3)
 
 
-def inflow_models_page(aircraft_name: str, im: InflowModels):
-    """One A4 page of the six inflow models of one condition (module notes)."""
+def inflow_models_page(aircraft_name: str, im: InflowModels, note: str = ""):
+    """One A4 page of the six inflow models of one condition (module notes), `note`
+    added to its title (e.g. what the K_R model is at this speed)."""
     import matplotlib.pyplot as plt
 
     fig = plt.figure(figsize=A4)
@@ -188,7 +194,7 @@ def inflow_models_page(aircraft_name: str, im: InflowModels):
     _eigenvalue_map(fig.add_subplot(gs[0, :]), im)
     _rate_responses([fig.add_subplot(gs[1 + k // 2, k % 2]) for k in range(4)], im)
     _off_axis_bars(fig.add_subplot(gs[3, :]), im)
-    notes = []
+    notes = [note] if note else []
     if im.identified is not None:
         notes.append(f"wake-identified: load-response error median {np.median(im.identified.fit_error):.1%} "
                      f"(Pitt–Peters {np.median(im.identified.pitt_peters_error):.1%})")

@@ -36,7 +36,12 @@ function computes each analysis (`_analyse` calls them in turn) and one draws ea
     speed nearest μ = 0.2, Δψ = 15°, 3 turns, circulation loop on);
 17. linear models with the free wake (hover and near 80 kt) against the dynamic-inflow
     ones: eigenvalue map, on-axis Bode plots overlaid, off-axis ratios, and the LQR
-    design closed around the free-wake model.
+    design closed around the free-wake model;
+18–19. the six inflow models side by side, a page each in hover and near 80 kt
+    (`helidyn.report.inflow_models`: dynamic inflow, K_R, the hybrid of page 17, the
+    thesis's free-wake model re-relaxed and with its geometry frozen, the
+    wake-identified finite-state model): eigenvalue map, on- and off-axis rate
+    responses overlaid, signed off-axis ratios at 1 s.
 
 `outside_page` and `small_type` check a page: what reaches outside it, what is set in
 type below `MIN_FONTSIZE`.
@@ -568,6 +573,15 @@ def _wake_linear(model, speeds_kt, trims, lins, design, k_mid: int, kr: dict | N
     return rows
 
 
+def _kr_note(speed_kt: float) -> str:
+    """What the report's wake-curvature model is at `speed_kt`."""
+    note = f"dynamic + K_R: Keller's wake curvature, K_R = {WAKE_CURVATURE:g}"
+    if speed_kt > GENHEL_WAKE_CURVATURE_LIMIT_KT:
+        note += (f" (GenHel's UH-60A holds it only to {GENHEL_WAKE_CURVATURE_LIMIT_KT:g} kt: here a sensitivity "
+                 "case)")
+    return note
+
+
 def _is_bo105(ac) -> bool:
     """The report's aircraft is the Bo105 (the one with Padfield's Helisim derivatives)."""
     return ac.name.lower() == "bo105"
@@ -892,7 +906,8 @@ def _figures(r: _Results) -> list:
                  ("linear models with the free wake", [_wake_linear_page(r)])]
     six = [what[3] for _, wt, what in r.wake_linear if wt is not None]
     if six:
-        sections.append(("six inflow models side by side", [inflow_models_page(r.ac.name, im) for im in six]))
+        sections.append(("six inflow models side by side", [inflow_models_page(r.ac.name, im, _kr_note(im.speed_kt))
+                                                             for im in six]))
     return [_title_page(r, contents(sections))] + [f for _, figs in sections for f in figs]
 
 
