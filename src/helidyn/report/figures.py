@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-__all__ = ["bode", "plot_closed_loop_response", "plot_eigenvalue_comparison"]
+__all__ = ["bode", "plot_closed_loop_response", "plot_eigenvalue_comparison", "plot_off_axis_bars"]
 
 DEG = 180.0 / math.pi
 
@@ -47,4 +47,25 @@ def plot_eigenvalue_comparison(ax, ours, theirs, *, ours_label: str, theirs_labe
     ax.set_title(title, fontsize=10)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
+    return ax
+
+
+def plot_off_axis_bars(ax, comparison, colours, *, title: str, fmt: str = "%+.2f", headroom=(1.25, 1.25),
+                       label_size: float = 7.0):
+    """The off-axis ratios of a `LinearComparison` as grouped bars (one group per
+    ratio, one bar per model in `colours`' colour), each labelled with its value."""
+    keys = list(comparison.off_axis)
+    width = 0.8 / len(comparison.labels)
+    x = np.arange(len(keys))
+    for j, label in enumerate(comparison.labels):
+        vals = [comparison.off_axis[key][j] for key in keys]
+        bars = ax.bar(x - 0.4 + (j + 0.5) * width, vals, width, color=colours[j], label=label)
+        ax.bar_label(bars, fmt=fmt, fontsize=label_size, padding=1)
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set_xticks(x, keys, fontsize=7.5)
+    ax.tick_params(axis="y", labelsize=7)
+    lo, hi = ax.get_ylim()
+    ax.set_ylim(min(lo, 0.0) * headroom[0], max(hi, 0.0) * headroom[1])
+    ax.set_ylabel(f"off-axis ratio at {comparison.time:g} s", fontsize=8)
+    ax.set_title(title, fontsize=8)
     return ax

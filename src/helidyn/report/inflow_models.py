@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .figures import bode
+from .figures import bode, plot_off_axis_bars
 from .layout import A4, MIN_FONTSIZE, _frequency_axis, _suptitle, _wrap
 
 __all__ = ["LABELS", "InflowModels", "inflow_models", "inflow_models_page"]
@@ -157,21 +157,8 @@ def _rate_responses(axes, im: InflowModels) -> None:
 
 def _off_axis_bars(ax, im: InflowModels) -> None:
     cmp = im.comparison
-    keys = list(cmp.off_axis)
-    n = len(cmp.labels)
-    width = 0.8 / n
-    x = np.arange(len(keys))
-    for j, label in enumerate(cmp.labels):
-        vals = [cmp.off_axis[key][j] for key in keys]
-        bars = ax.bar(x - 0.4 + (j + 0.5) * width, vals, width, color=_style(label)[2], label=label)
-        ax.bar_label(bars, fmt="%+.2f", fontsize=MIN_FONTSIZE, padding=1)
-    ax.axhline(0.0, color="k", lw=0.6)
-    ax.set_xticks(x, keys, fontsize=8)
-    ax.tick_params(axis="y", labelsize=7)
-    lo, hi = ax.get_ylim()
-    ax.set_ylim(min(lo, 0.0) * 1.25, max(hi, 0.0) * 1.25)
-    ax.set_ylabel("off-axis ratio at 1 s", fontsize=8)
-    ax.set_title("off-axis rate over on-axis rate 1 s after a cyclic step, with its sign", fontsize=8)
+    plot_off_axis_bars(ax, cmp, [_style(label)[2] for label in cmp.labels], label_size=MIN_FONTSIZE,
+                       title="off-axis rate over on-axis rate 1 s after a cyclic step, with its sign")
     ax.grid(True, axis="y", alpha=0.3)
 
 

@@ -58,7 +58,7 @@ import numpy as np
 
 from ..errors import ReportError
 from ..units import INCH, KNOT, POUND
-from .figures import bode as _bode
+from .figures import bode as _bode, plot_off_axis_bars
 from .inflow_models import inflow_models, inflow_models_page
 from .layout import A4, MIN_FONTSIZE, _frequency_axis, _page, _suptitle, _wrap, text_page
 from .schedule import schedule_analysis, schedule_page
@@ -1402,19 +1402,8 @@ def _wake_linear_page(r: _Results):
         a_mag.legend(fontsize=7, loc="lower left")
         # off-axis ratios at 1 s
         a = col[4]
-        keys = list(comparison.off_axis)
-        x = np.arange(len(keys))
-        for j, src in enumerate(comparison.labels):
-            vals = [comparison.off_axis[key][j] for key in keys]
-            bars = a.bar(x + (j - 0.5) * 0.38, vals, 0.38, color=("0.55", "C3")[j], label=src)
-            a.bar_label(bars, fmt="%.3f", fontsize=7, padding=2)
-        a.axhline(0, color="k", lw=0.6)
-        a.set_xticks(x, keys, fontsize=7)
-        a.tick_params(axis="y", labelsize=7)
-        lo, hi = a.get_ylim()
-        a.set_ylim(min(lo, 0) * 1.3, max(hi, 0) * 1.6)
-        a.set_ylabel("off-axis ratio at 1 s", fontsize=8)
-        a.set_title(f"{where}: off-axis rate over on-axis rate after a cyclic step", fontsize=8)
+        plot_off_axis_bars(a, comparison, ("0.55", "C3"), fmt="%.3f", headroom=(1.3, 1.6),
+                           title=f"{where}: off-axis rate over on-axis rate after a cyclic step")
         a.legend(fontsize=7, loc="upper center", ncol=2)
         if poles is not None:
             lqr_note = (f" This report's LQR attitude design closed around the free-wake model at {where}: slowest "
