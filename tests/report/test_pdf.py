@@ -232,7 +232,8 @@ def test_loop_shaping_analysis_at_80_kt(uh60a_aircraft, uh60a_trims, uh60a_lin, 
     # the dynamic-inflow model itself stands in for the free-wake one: its ν-gap must be 0
     # and every design's measures on it those on dynamic inflow
     ls = _loop_shaping(uh60a_aircraft, (80.0,), [uh60a_trims[80]], [lin], 0, lqr, "no H-infinity design",
-                       "dynamic", free_wake={80.0: lin}, kr_models=_kr_models(uh60a_aircraft, (80.0,), [uh60a_trims[80]], 0.0))
+                       "dynamic", free_wake={80.0: lin},
+                       kr_models=_kr_models(uh60a_aircraft, (80.0,), [uh60a_trims[80]], 0.0))
     assert ls.designs[80.0, "H∞ mixed sensitivity"].design == "not computed in this test"
     assert ls.kr_speeds == (80.0,) and np.isfinite(ls.kr_open_loop[80.0])
     for name in ("loop shaping", "LQR"):

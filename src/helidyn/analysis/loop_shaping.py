@@ -669,9 +669,9 @@ def _controller(AK, BKr, BKy, CK, DKr, DKy, A1, B1, C1, W1out, K_in, states, mea
 
 def _rigid_body_part(Aa, Bc, states):
     """(A, B, states) of the design model residualised to the rigid-body states
-    `RIGID_BODY` (quasi-steady rotor, Padfield §5.2; the Schur complement, as
-    `helidyn.reduce`), or as given if it has no others; B may hold any inputs. States nothing depends on (the
-    heading) drop out exactly."""
+    `RIGID_BODY` (the rotor quasi-steady: the Schur complement, as `helidyn.reduce`),
+    or as given if it has no others; B may hold any inputs. States nothing depends on
+    (the heading) drop out exactly."""
     S = list(states)
     if all(s in RIGID_BODY for s in S):
         return Aa, Bc, tuple(S)
