@@ -1,6 +1,8 @@
 """PDF assembly: pages written atomically, empty figures refused; the contents list every page; the
 free-wake and loop-shaping pages drawn inside an A4 page in type of 7 pt or more (made-up inputs, seconds)."""
 
+import functools
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -131,7 +133,9 @@ def test_loop_shaping_pages_are_drawn_within_the_page():
 
     from helidyn.analysis.design import LoopMargins
     from helidyn.analysis.design_metrics import DesignMetrics
-    from helidyn.report.pdf import _DESIGN_NAMES, _AttitudeDesign, _LoopShaping, _loop_shaping_pages
+    import dataclasses
+
+    from helidyn.report.pdf import _DESIGN_NAMES, _INFLOW_SET, _AttitudeDesign, _LoopShaping, _loop_shaping_pages
 
     speeds = (0.0, 40.0, 80.0, 120.0)
     inputs = ("theta_0", "theta_1c", "theta_1s", "theta_t")
@@ -150,11 +154,14 @@ def test_loop_shaping_pages_are_drawn_within_the_page():
             others = {"K_R": DesignMetrics(-0.04 if s < 80 else 10.7, 1e-9, 0.8, 0.3 if s < 80 else np.nan)}
             gaps = {"K_R": 0.2} if s else {}
             if s in (0.0, 80.0):  # the free-wake speeds
-                others["free wake"] = DesignMetrics(-0.002 if name != "LQR" else 0.01, 1e-9, 0.8, 0.09)
-                gaps["free wake"] = 0.07
+                others["free wake"] = DesignMetrics(-0.002 if name != "LQR" else 0.01, 1e-9, 0.8, 0.09, 0.2)
+                others["hybrid"] = DesignMetrics(-0.003, 1e-9, 0.8, 0.06, 0.11)
+                gaps["free wake"], gaps["hybrid"] = 0.07, 0.04
             designs[s, name] = _AttitudeDesign(design=d, metrics=DesignMetrics(-0.05, 1e-9, 0.8, 0.12), b=0.35,
                                                others=others, gaps=gaps)
             steps[s, name] = {"phi": step, "theta": step[:, ::-1]}
+        if s in (0.0, 80.0):
+            designs[s, _INFLOW_SET] = dataclasses.replace(designs[s, "loop shaping MF"], b=0.01)
     designs[120.0, "LQR"] = _AttitudeDesign(design="the Riccati equation has no solution")
     sigma = {s: (w, np.stack([1 / w, 0.1 / w], 1), np.stack([3 / w, 0.3 / w], 1), np.stack([2 / w, 1 / w], 1))
              for s in speeds}
@@ -227,12 +234,16 @@ def test_loop_shaping_analysis_at_80_kt(uh60a_aircraft, uh60a_trims, uh60a_lin, 
         raise SynthesisError("not computed in this test")
 
     monkeypatch.setattr(synthesis, "design_hinf", no_hinf)
+    from helidyn.analysis import model_set
+
+    # one crossover scale for the inflow-set design (its rule is tested in tests/analysis/test_model_set.py)
+    monkeypatch.setattr(model_set, "design_for_models", functools.partial(model_set.design_for_models, scales=(1.0,)))
     lin = uh60a_lin[80]
     lqr = SimpleNamespace(design=synthesis.design_lqr(reduce(lin, keep="rigid_body_with_heading")))
     # the dynamic-inflow model itself stands in for the free-wake one: its ν-gap must be 0
     # and every design's measures on it those on dynamic inflow
     ls = _loop_shaping(uh60a_aircraft, (80.0,), [uh60a_trims[80]], [lin], 0, lqr, "no H-infinity design",
-                       "dynamic", free_wake={80.0: lin},
+                       "dynamic", free_wake={80.0: {"free wake": lin}},
                        kr_models=_kr_models(uh60a_aircraft, (80.0,), [uh60a_trims[80]], 0.0))
     assert ls.designs[80.0, "H∞ mixed sensitivity"].design == "not computed in this test"
     assert ls.kr_speeds == (80.0,) and np.isfinite(ls.kr_open_loop[80.0])
@@ -241,6 +252,8 @@ def test_loop_shaping_analysis_at_80_kt(uh60a_aircraft, uh60a_trims, uh60a_lin, 
         assert 0.0 < row.b < 1.0 and 0.0 <= row.gap <= 1.0 and np.isfinite(row.slowest_kr)
         assert row.metrics.slowest_root < 0.0
         assert row.gaps["free wake"] < 1e-6 and row.others["free wake"] == row.metrics
+    inflow_set = ls.designs[80.0, "loop shaping MF, inflow set"]  # on {dynamic inflow, free wake}
+    assert inflow_set.others["free wake"] == inflow_set.metrics and inflow_set.metrics.steady_state_error < 1e-6
     eps = ls.designs[80.0, "loop shaping"].design.weights["epsilon"]
     assert 0.25 < eps < 0.5
     w, sg, sgs, sl = ls.sigma[80.0]

@@ -398,7 +398,9 @@ def _analyse(ac, model, speeds_kt, inflow: str, altitude: float, step) -> _Resul
     bo105 = _bo105_eigenvalues(ac) if _is_bo105(ac) else None
     genhel = _genhel(ac, inflow) if ac.name.lower() == "uh60a" else None
     hq = _handling(speeds_kt, lins)
-    free_wake = {s: what[2] for s, wt, what in wake_linear if wt is not None}
+    free_wake = {s: {label: lin for label, lin in ((HYBRID_LABEL, what[2]), (FREE_WAKE_LABEL,
+                                                                             what[3].models.get("free wake")))
+                     if lin is not None} for s, wt, what in wake_linear if wt is not None}
     loop_shaping = _loop_shaping(ac, speeds_kt, trims, lins, k_mid, lqr, hinf, inflow, free_wake, kr_models)
     step("control")
     schedule = schedule_analysis(model)
@@ -637,7 +639,11 @@ _KEPT_LOOP_SHAPING = "loop shaping MF"
 #: Labels of the inflow models each design is closed around beside dynamic inflow: Keller's
 #: wake curvature (`WAKE_CURVATURE`) and the free wake (`trim_with_wake`, hover and the
 #: speed nearest 80 kt).
-KR_LABEL, FREE_WAKE_LABEL = "K_R", "free wake"
+KR_LABEL, HYBRID_LABEL, FREE_WAKE_LABEL = "K_R", "hybrid", "free wake"
+
+#: The model-following design whose crossover `design_for_models` chooses for every
+#: inflow model of the speed (page 12 only, at the speeds with free-wake models).
+_INFLOW_SET = "loop shaping MF, inflow set"
 
 
 @dataclass(frozen=True)
@@ -654,7 +660,7 @@ class _AttitudeDesign:
         b_{P,K} on the design model.
     others : dict of str to DesignMetrics
         On the full model of each other inflow model there is at this speed
-        (`KR_LABEL`, `FREE_WAKE_LABEL`).
+        (`KR_LABEL`, `HYBRID_LABEL`, `FREE_WAKE_LABEL`).
     gaps : dict of str to float
         δ_ν between the design model and each other inflow model, reduced, as the
         design's feedback sees them.
@@ -686,8 +692,8 @@ class _LoopShaping:
     Attributes
     ----------
     designs : dict of (float, str) to _AttitudeDesign
-        By speed [kt] and name (`_DESIGN_NAMES`); H∞ mixed sensitivity at the design
-        speed only.
+        By speed [kt] and name (`_DESIGN_NAMES`, and `_INFLOW_SET` at the speeds with
+        free-wake models); H∞ mixed sensitivity at the design speed only.
     sigma : dict of float to tuple
         Loop shaping at each speed: ω [rad/s] and the singular values of G (the cyclic
         to attitude plant with the inner loops), Gs = W2 G W1 and Gs K∞, each shape
@@ -800,7 +806,8 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
     """Loop shaping (`design_loop_shaping`) and LQR at each speed and the H∞ mixed
     sensitivity at the design speed, on the reduced models, closed around the full ones
     and around the other inflow models: wake curvature (dynamic inflow only) at each
-    speed and the free wake where `free_wake` ({kt: LinearModel}) has one; the ν-gap
+    speed and the free-wake models where `free_wake` ({kt: {label: LinearModel}}, the
+    hybrid and the thesis's model) has them; the ν-gap
     to each beside b_{P,K}. The report's own LQR and H∞ designs are reused at the design
     speed (an H∞ synthesis at each speed would add several seconds a speed).
     `kr_models` is `_kr_models`' ({kt: LinearModel}, failures), built once for the
@@ -810,6 +817,7 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
 
     from ..analysis.design_metrics import design_metrics, design_nu_gap, generalized_margin
     from ..analysis.loop_shaping import design_loop_shaping
+    from ..analysis.model_set import design_for_models
     from ..analysis.reduction import reduce
     from ..analysis.synthesis import design_hinf, design_lqr
 
@@ -826,11 +834,15 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
                   "loop shaping MF": lambda: design_loop_shaping(red, model_following=True),
                   "H∞ mixed sensitivity": lambda: design_hinf(red, method="slycot"),
                   "LQR": lambda: design_lqr(red9)}
-        others = {label: full for label, full in ((KR_LABEL, kr.get(s)), (FREE_WAKE_LABEL, (free_wake or {}).get(s)))
-                  if full is not None}
+        wakes = tuple((free_wake or {}).get(s, {}).items())
+        others = {label: full for label, full in ((KR_LABEL, kr.get(s)),) + wakes if full is not None}
+        if wakes:  # every inflow model of the speed, K_R where GenHel has it
+            model_set = {"dynamic inflow": lin} | {label: full for label, full in others.items()
+                                                  if label != KR_LABEL or s <= GENHEL_WAKE_CURVATURE_LIMIT_KT}
+            builds[_INFLOW_SET] = lambda: design_for_models(red, model_set).design
         reduced = {label: {"LQR": reduce(full, keep="rigid_body_with_heading"), "other": reduce(full)}
                    for label, full in others.items()}
-        for name in _DESIGN_NAMES:
+        for name in _DESIGN_NAMES + ((_INFLOW_SET,) if _INFLOW_SET in builds else ()):
             if name == "H∞ mixed sensitivity" and k != k_mid:
                 continue  # SLICOT's synthesis takes seconds a speed: the report's own design only
             with warnings.catch_warnings():
@@ -1503,7 +1515,7 @@ def _designs_page(r: _Results, ls: _LoopShaping):
     import matplotlib.pyplot as plt
 
     fig = plt.figure(figsize=A4, layout="constrained")
-    n_rows = len(ls.designs)
+    n_rows = sum(name in _DESIGN_NAMES for _, name in ls.designs)
     grid = fig.add_gridspec(3, 2, height_ratios=(0.15 + 0.055 * (n_rows + 2), 0.95, 0.85))
     # --- the table
     t = fig.add_subplot(grid[0, :])
@@ -1614,7 +1626,7 @@ def _designs_page(r: _Results, ls: _LoopShaping):
 
 
 #: The inflow models of the inflow-model page, in the order of their bars: label, colour.
-_INFLOW_MODELS = (("dynamic inflow", "0.55"), (KR_LABEL, "C0"), (FREE_WAKE_LABEL, "C3"))
+_INFLOW_MODELS = (("dynamic inflow", "0.55"), (KR_LABEL, "C0"), (HYBRID_LABEL, "C2"), (FREE_WAKE_LABEL, "C3"))
 
 #: Off-axis ratios drawn up to this height; a taller bar is cut and its value written.
 _OFF_AXIS_CAP = 0.6
@@ -1624,7 +1636,10 @@ def _inflow_models_page(r: _Results, ls: _LoopShaping):
     """Each attitude design closed around every inflow model at the speeds with a
     free-wake model: off-axis ratio at 1 s and slowest root per model, and b_{P,K}
     against the ν-gap to each model."""
-    speeds = [s for s in r.speeds_kt if any(FREE_WAKE_LABEL in row.others for (s_, _), row in ls.designs.items()
+    from matplotlib.patches import Patch
+
+    speeds = [s for s in r.speeds_kt if any(FREE_WAKE_LABEL in row.others or HYBRID_LABEL in row.others
+                                            for (s_, _), row in ls.designs.items()
                                             if s_ == s and not isinstance(row.design, str))][:2]
     if not speeds:
         return text_page(f"{r.ac.name}: the attitude designs on every inflow model",
@@ -1632,15 +1647,16 @@ def _inflow_models_page(r: _Results, ls: _LoopShaping):
                           "speed of 60 kt or more, or the trim with the free wake failed (see the free-wake page)."])
     fig, axs = _page(3, len(speeds), squeeze=False, height_ratios=(1.0, 1.0, 0.9))
     for c, s in enumerate(speeds):
-        names = [n for n in _DESIGN_NAMES if (s, n) in ls.designs and not isinstance(ls.designs[s, n].design, str)]
+        names = [n for n in _DESIGN_NAMES + (_INFLOW_SET,)
+                 if (s, n) in ls.designs and not isinstance(ls.designs[s, n].design, str)]
         rows = [ls.designs[s, n] for n in names]
         where = "hover" if s == 0.0 else f"{s:g} kt"
         _inflow_bars(axs[0, c], rows, "off_axis_1s")
         axs[0, c].axhline(0.1, color="k", lw=0.8, ls=":")
-        axs[0, c].set_ylim(0.0, _OFF_AXIS_CAP * 1.25)
+        axs[0, c].set_ylim(0.0, _OFF_AXIS_CAP * 1.6)  # room for the legend above the labels
         axs[0, c].set_ylabel("off-axis ratio at 1 s", fontsize=8)
         axs[0, c].set_title(f"{where}: off-axis / on-axis attitude at 1 s on each model\n(dotted: the 10 % goal; "
-                            "hatched: unstable on that model)", fontsize=8)
+                            "hatched: unstable on that model;\ntick: the peak over the first second)", fontsize=8)
         _inflow_bars(axs[1, c], rows, "slowest_root")
         axs[1, c].set_yscale("symlog", linthresh=0.01)
         axs[1, c].axhline(0.0, color="k", lw=0.8)
@@ -1654,16 +1670,20 @@ def _inflow_models_page(r: _Results, ls: _LoopShaping):
         _gap_bars(axs[2, c], rows, where)
         for a in axs[:, c]:
             a.set_xticks(np.arange(len(names)), [n.replace("loop shaping", "LS").replace(" mixed sensitivity", " MS")
-                                                 for n in names], fontsize=7)
+                                                 .replace(", inflow set", "\nset") for n in names], fontsize=7)
             a.tick_params(axis="y", labelsize=7)
             a.grid(True, axis="y", alpha=0.3)
-        axs[0, c].legend(fontsize=7, loc="upper left", ncol=3)
+        axs[0, c].legend(handles=[Patch(color=colour, label=label) for label, colour in _INFLOW_MODELS], fontsize=7,
+                         loc="upper left", ncol=4, columnspacing=0.8, handlelength=1.2)
     _suptitle(fig, f"{r.ac.name}: the attitude designs on every inflow model\n"
               "Each design, made on the 8-state dynamic-inflow model, closed around the full model with dynamic "
-              f"inflow, with Keller's wake curvature (K_R = {WAKE_CURVATURE:g}) and with the free wake "
-              "(trim_with_wake: the wake's inflow at the trim on top of Pitt–Peters, its distortion under "
-              "tip-path-plane rates; the thesis's free-wake linear model is in studies/loop_shaping_uh60a.py "
-              "--free-wake). LS: loop shaping; MS: mixed sensitivity (at the design speed only).", fontsize=9)
+              f"inflow, with Keller's wake curvature (K_R = {WAKE_CURVATURE:g}), the hybrid (the free wake's inflow "
+              "at the trim on top of Pitt–Peters and its rate distortion) and the thesis's free-wake model (no "
+              "inflow states, the wake re-relaxed at every perturbation; pages 18–19). LS: loop shaping; MS: mixed "
+              "sensitivity (at the design speed only); LS MF set: the model-following design at the crossover "
+              "design_for_models chooses for every inflow model of the speed (K_R to "
+              f"{GENHEL_WAKE_CURVATURE_LIMIT_KT:g} kt): stable with exact tracking on each, the smallest largest "
+              "peak off-axis response over the first second.", fontsize=9)
     return fig
 
 
@@ -1687,8 +1707,11 @@ def _inflow_bars(a, rows, field: str) -> None:
                   colour, lw=0.5)
             if field == "off_axis_1s":
                 text = "unst." if unstable else f"{value:.2f}"
+                peak = getattr(m, "peak_off_axis_1s", math.nan)
+                if not unstable and np.isfinite(peak) and peak > value:
+                    a.plot([xk - 0.45 * width, xk + 0.45 * width], [min(peak, _OFF_AXIS_CAP)] * 2, "k-", lw=1.2)
+                    shown = max(shown, min(peak, _OFF_AXIS_CAP))
                 a.text(xk, shown + 0.01, text, rotation=90, ha="center", va="bottom", fontsize=7)
-        a.bar([], [], color=colour, label=label)
     a.set_xlim(-0.6, len(rows) - 0.4)
 
 
@@ -1697,7 +1720,7 @@ def _gap_bars(a, rows, where: str) -> None:
     (markers): below the bar, stability on that model is guaranteed."""
     x = np.arange(len(rows))
     a.bar(x, [row.b for row in rows], 0.5, color="0.8", edgecolor="0.4", label="b_P,K")
-    for (label, colour), marker in zip(_INFLOW_MODELS[1:], ("v", "D")):
+    for (label, colour), marker in zip(_INFLOW_MODELS[1:], ("v", "s", "D")):
         gaps = [row.gaps.get(label, np.nan) for row in rows]
         a.plot(x, gaps, marker, color=colour, ms=6, ls="none", label=f"δν to {label}")
     a.set_ylim(0.0, a.get_ylim()[1] * 1.5)  # room for the legend
