@@ -269,3 +269,32 @@ def test_inflow_identified_from_the_relaxed_wake_predicts_the_flapping(uh60a_mod
         k = ident.columns.index(name)
         assert ident.fit_error[k] < ident.pitt_peters_error[k], name
     assert ident.gain[0, 0] > 0.5
+
+
+def test_recycled_krylov_space_solves_a_sequence_of_systems_with_fewer_products():
+    """`_RecycledSpace` on a known linear operator (a nonsymmetric, well-conditioned
+    200 × 200 matrix with a cluster of slow eigenvalues, as the wake's J): every
+    solution within the tolerance of the direct solve, and the later right-hand sides
+    of a family that shares its slow directions need fewer products than the first
+    (measured: 59, then 14–17)."""
+    from scipy.sparse.linalg import LinearOperator
+
+    from helidyn.wake.periodic import PeriodicWake, _RecycledSpace
+
+    rng = np.random.default_rng(3)
+    n = 200
+    V = np.linalg.qr(rng.standard_normal((n, n)))[0]
+    lam = np.concatenate([rng.uniform(0.01, 0.05, 10), rng.uniform(0.5, 2.0, n - 10)])
+    J = V @ np.diag(lam) @ V.T + 0.05 * rng.standard_normal((n, n)) / np.sqrt(n)
+    op = LinearOperator((n, n), matvec=lambda v: J @ np.ravel(v), dtype=float)
+    space = _RecycledSpace()
+    base = rng.standard_normal(n)
+    counts = []
+    for k in range(6):
+        b = base + 0.3 * rng.standard_normal(n)
+        x, products = space.solve(op, b, 1e-8, 600, PeriodicWake._gmres)
+        assert np.linalg.norm(J @ x - b) <= 2e-8 * np.linalg.norm(b)
+        assert np.allclose(x, np.linalg.solve(J, b), rtol=0, atol=1e-6 * np.abs(np.linalg.solve(J, b)).max())
+        counts.append(products)
+    assert space.size > 0
+    assert max(counts[1:]) < counts[0], counts
