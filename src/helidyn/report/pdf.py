@@ -571,7 +571,8 @@ def _wake_linear(model, speeds_kt, trims, lins, design, k_mid: int, kr: dict | N
         lin_w = linearize(wt.model, wt.trim, compare=False)  # as every linearization of the report
         poles = np.asarray(evaluate(design, lin_w).poles()) if k == k_mid else None
         six = inflow_models(speeds_kt[k], wt, lins[k], (kr or {}).get(speeds_kt[k]), lin_w)
-        rows.append((speeds_kt[k], wt, (compare_linear(lins[k], lin_w), poles, lin_w, six)))
+        rows.append((speeds_kt[k], wt, (compare_linear(lins[k], lin_w, labels=("dynamic inflow", HYBRID_LABEL)), poles,
+                                        lin_w, six)))
     return rows
 
 
@@ -1418,10 +1419,11 @@ def _wake_linear_page(r: _Results):
                            title=f"{where}: off-axis rate over on-axis rate after a cyclic step")
         a.legend(fontsize=7, loc="upper center", ncol=2)
         if poles is not None:
-            lqr_note = (f" This report's LQR attitude design closed around the free-wake model at {where}: slowest "
+            lqr_note = (f" This report's LQR attitude design closed around the hybrid model at {where}: slowest "
                         f"root {np.max(poles.real):.4f} 1/s.")
     _suptitle(fig, f"{r.ac.name}: linear models with the free wake against dynamic inflow\n"
-              "trim_with_wake: the free wake's inflow at the trim (circulation loop) on top of Pitt–Peters, and the "
+              "hybrid (trim_with_wake's model): the free wake's inflow at the trim (circulation loop) on top of "
+              "Pitt–Peters, and the "
               "wake's distortion under tip-path-plane rates; 15 deg, 3 turns (forward flight: one-chord wake core)."
               + lqr_note, fontsize=9)
     return fig
