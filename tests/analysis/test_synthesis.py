@@ -85,8 +85,10 @@ def test_hinf_slycot_and_lmi_agree_and_stabilise_the_full_model(uh60a_lin, kt):
     assert np.all(poles[~neutral].real < 0), poles[~neutral][poles[~neutral].real >= 0]
 
 
+@pytest.mark.slow
 def test_hinf_slycot_solves_the_near_singular_problem_from_several_starts(uh60a_lin):
-    """With a near-integral error weight (A = 0.1) and a constant control weight, at
+    """Opt-in (9–11 s on 2 cores; the default suite keeps SLICOT against the LMIs at 0
+    and 80 kt). With a near-integral error weight (A = 0.1) and a constant control weight, at
     80 kt the (φ, θ, r, w) channels' transmission zero near s = 0 makes the problem
     nearly singular, and SB10AD's γ iteration depends on its start (from 1e100 it once
     claimed γ = 1.29 while its closed loop reached 249). Started from each of
