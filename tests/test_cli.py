@@ -104,7 +104,7 @@ def test_report_command(tmp_path, capsys):
     assert main(["report", "--aircraft", "uh60a", "--speeds-kt", "0,80", "--out", str(pdf), "--quiet"]) == 0
     assert "19 pages" in capsys.readouterr().out
     data = pdf.read_bytes()
-    assert data.startswith(b"%PDF") and len(re.findall(rb"/Type\s*/Page\b(?!s)", data)) == 17
+    assert data.startswith(b"%PDF") and len(re.findall(rb"/Type\s*/Page\b(?!s)", data)) == 19
 
 
 @pytest.mark.parametrize("args, option", [

@@ -161,7 +161,8 @@ def test_loop_shaping_pages_are_drawn_within_the_page():
                                                others=others, gaps=gaps)
             steps[s, name] = {"phi": step, "theta": step[:, ::-1]}
         if s in (0.0, 80.0):
-            designs[s, _INFLOW_SET] = dataclasses.replace(designs[s, "loop shaping MF"], b=0.01)
+            chosen = SimpleNamespace(weights={"crossover": {"phi": 3.75, "theta": 3.0}}, margins=margins, inputs=inputs)
+            designs[s, _INFLOW_SET] = dataclasses.replace(designs[s, "loop shaping MF"], design=chosen, b=0.01)
     designs[120.0, "LQR"] = _AttitudeDesign(design="the Riccati equation has no solution")
     sigma = {s: (w, np.stack([1 / w, 0.1 / w], 1), np.stack([3 / w, 0.3 / w], 1), np.stack([2 / w, 1 / w], 1))
              for s in speeds}
@@ -176,7 +177,8 @@ def test_loop_shaping_pages_are_drawn_within_the_page():
     assert len(pages) == 3  # loops and steps; the designs compared; the designs on every inflow model
     for fig in pages:
         _check_page(fig)
-    assert "free wake" in " ".join(t.get_text() for t in pages[2].findobj(matplotlib.text.Text))
+    texts = " ".join(t.get_text() for t in pages[2].findobj(matplotlib.text.Text))
+    assert "free wake" in texts and "set ×1.5" in texts
     plt.close("all")
 
 

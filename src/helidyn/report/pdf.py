@@ -1670,9 +1670,9 @@ def _inflow_models_page(r: _Results, ls: _LoopShaping):
         axs[1, c].set_title(f"{where}: slowest root on each full model\n(above 0: unstable; scale linear within "
                             f"±0.01){diverges}", fontsize=8)
         _gap_bars(axs[2, c], rows, where)
+        ticks = [_short_design_name(n, ls.designs[s, n].design) for n in names]
         for a in axs[:, c]:
-            a.set_xticks(np.arange(len(names)), [n.replace("loop shaping", "LS").replace(" mixed sensitivity", " MS")
-                                                 .replace(", inflow set", "\nset") for n in names], fontsize=7)
+            a.set_xticks(np.arange(len(names)), ticks, fontsize=7)
             a.tick_params(axis="y", labelsize=7)
             a.grid(True, axis="y", alpha=0.3)
         axs[0, c].legend(handles=[Patch(color=colour, label=label) for label, colour in _INFLOW_MODELS], fontsize=7,
@@ -1687,6 +1687,18 @@ def _inflow_models_page(r: _Results, ls: _LoopShaping):
               f"{GENHEL_WAKE_CURVATURE_LIMIT_KT:g} kt): stable with exact tracking on each, the smallest largest "
               "peak off-axis response over the first second.", fontsize=9)
     return fig
+
+
+def _short_design_name(name: str, design) -> str:
+    """A design's name on page 12's axes (LS: loop shaping, MS: mixed sensitivity); the
+    inflow-set design with the crossover multiple it chose."""
+    short = name.replace("loop shaping", "LS").replace(" mixed sensitivity", " MS")
+    if name == _INFLOW_SET:
+        from ..analysis.loop_shaping import CROSSOVER
+
+        scale = design.weights["crossover"]["phi"] / CROSSOVER["phi"]
+        short = short.replace(", inflow set", f"\nset ×{scale:g}")
+    return short
 
 
 def _inflow_bars(a, rows, field: str) -> None:
