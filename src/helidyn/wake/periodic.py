@@ -89,7 +89,7 @@ class _RecycledSpace:
     Sci. Comput. 28(5), 2006, keep a deflation space across a sequence of systems).
 
     Every product J v of the earlier solves is kept as a pair (Y, Q = J Y), Q orthonormal
-    (modified Gram–Schmidt, twice). A new system J x = b is split as
+    (classical Gram–Schmidt applied twice). A new system J x = b is split as
     x = Y Qᵀ (b − J e) + e with e from GMRES on (I − Q Qᵀ) J e = (I − Q Qᵀ) b, so GMRES
     only works on the part of b the earlier solves did not reach, and its products join
     the space. Measured (UH-60A hover, 15°, 3 turns, the 49 columns of the free-wake
@@ -397,6 +397,7 @@ class PeriodicWake:
             z = self.pack()
             f0, lam0 = self.evaluate(z)
             self._cache = (z, f0, lam0, self._operator(z, f0, central), central)
+            self._recycled = _RecycledSpace()  # the products of one difference scheme only
         return self._cache[:4]
 
     def tangent(self, kinematics, *, step: float = 1.0, opposite=None, tolerance: float = 1e-6,
