@@ -196,10 +196,8 @@ class PeriodicWake:
         if solution.peak_elements is None or solution.near_wake_inflow is None:
             raise ValueError("the wake solution carries no peak elements (solved by an older helidyn); solve it again")
         problem = WakeProblem.from_options(model, kinematics, solution.options)
-        trailers = [solution.tip_vortex[0]] + ([solution.root_vortex[0]] if solution.root_vortex is not None else [])
-        geometry = np.stack(trailers, axis=1)
-        return cls(problem, geometry, solution.bound_circulation, solution.near_wake_inflow, solution.peak_elements,
-                   frozen_geometry=frozen_geometry)
+        return cls(problem, solution.reference_trailers(), solution.bound_circulation, solution.near_wake_inflow,
+                   solution.peak_elements, frozen_geometry=frozen_geometry)
 
     # ------------------------------------------------------------------ unknowns
     @property

@@ -182,6 +182,13 @@ class WakeSolution:
         """μ = in-plane free stream over ΩR."""
         return float(math.hypot(self.free_stream[0], self.free_stream[1]) / (self.omega * self.radius))
 
+    def reference_trailers(self) -> np.ndarray:
+        """The reference blade's free-vortex nodes [m], shape (n_ψ, n_tr, n_ζ, 3): its
+        tip vortex and, where solved, its root vortex (the geometry unknowns of
+        `helidyn.wake.periodic`, and a warm start's of `solve_wake`); a copy."""
+        trailers = [self.tip_vortex[0]] + ([self.root_vortex[0]] if self.root_vortex is not None else [])
+        return np.stack(trailers, axis=1)
+
     def tip_vortex_cylindrical(self, blade: int = 0, azimuth_index: int = 0):
         """(r/R, z/R, azimuth) of one tip vortex at one blade-1 azimuth, shape (n_ζ,) each."""
         p = self.tip_vortex[blade, azimuth_index] / self.radius

@@ -456,5 +456,4 @@ def _warm_start(ws, grid, root_vortex: bool, circulation_shape) -> tuple[np.ndar
                          f"{np.shape(ws.bound_circulation)}, root vortex {ws.root_vortex is not None}; expected "
                          f"({grid.n_blades}, {grid.n_psi}, {grid.n_zeta}), {tuple(circulation_shape)}, "
                          f"{bool(root_vortex)}")
-    vortices = [ws.tip_vortex[0]] + ([ws.root_vortex[0]] if root_vortex else [])
-    return np.stack(vortices, axis=1).copy(), np.array(ws.bound_circulation, dtype=float)
+    return ws.reference_trailers(), np.array(ws.bound_circulation, dtype=float)
