@@ -32,7 +32,7 @@ SMOKE = {  # study -> (PDF, pages in smoke mode, text it prints)
     "wake_linear_uh60a": ("wake_linear_uh60a.pdf", 2, "on free wake"),
     "uh60a_validation": ("uh60a_validation.pdf", 2, "Term by term at 100 kt"),
     "loop_shaping_uh60a": ("loop_shaping_uh60a.pdf", 2, "Robustness to the inflow model"),
-    "free_wake_linear_uh60a": ("free_wake_linear_uh60a.pdf", 3, "off-axis at 1 s"),
+    "free_wake_linear_uh60a": ("free_wake_linear_uh60a.pdf", 2, "off-axis at 1 s"),
     "gain_schedule_uh60a": ("gain_schedule_uh60a.pdf", 4, "Frozen-parameter check"),
 }
 
