@@ -47,8 +47,8 @@ import numpy as np
 from helidyn import (FlightCondition, LinearModel, Model, design_hinf, design_lqr, linearize, load_aircraft, reduce,
                      trim, trim_with_wake)
 from helidyn.analysis.design_metrics import design_metrics, design_nu_gap, generalized_margin
-from helidyn.analysis.loop_shaping import CROSSOVER, design_loop_shaping
-from helidyn.analysis.model_set import design_for_models
+from helidyn.analysis.loop_shaping import design_loop_shaping
+from helidyn.analysis.model_set import crossover_scale, design_for_models
 from helidyn.analysis.robustness import leak_integrators, nu_gap
 from helidyn.report.layout import text_pages
 from helidyn.report.pdf import GENHEL_WAKE_CURVATURE_LIMIT_KT, write_pdf
@@ -186,7 +186,7 @@ def run(speeds_kt, cache=None, *, free_wake=False, smoke=False):
                        design=max(d.closed_loop_eigenvalues.real), full=m.slowest_root, full_kr=m_kr.slowest_root,
                        red_kr=slow_red_kr, sse=m.steady_state_error, on=m.on_axis_1s, off=m.off_axis_1s,
                        peak=m.peak_off_axis_1s, b=b, gap=gap,
-                       scale=d.weights["crossover"]["phi"] / CROSSOVER["phi"] if "crossover" in d.weights else math.nan)
+                       scale=crossover_scale(d))
             if "fw" in lins:
                 row["fw"] = _on_free_wake(d, name, lins["fw"])
             rows.append((kt, name, row))

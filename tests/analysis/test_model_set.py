@@ -25,12 +25,13 @@ def set_80(uh60a_lin):
 def test_design_for_models_follows_its_rule(set_80):
     from helidyn.analysis.design_metrics import design_metrics
     from helidyn.analysis.loop_shaping import CROSSOVER
-    from helidyn.analysis.model_set import TRACKING_TOLERANCE, design_for_models
+    from helidyn.analysis.model_set import TRACKING_TOLERANCE, crossover_scale, design_for_models
 
     red, models = set_80
     r = design_for_models(red, models, scales=(1.0, 1.5, 2.0))
     assert [s for s, _ in r.trials] == [1.0, 1.5, 2.0]
     assert r.design.weights["crossover"] == {k: r.scale * v for k, v in CROSSOVER.items()}
+    assert crossover_scale(r.design) == pytest.approx(r.scale, rel=1e-12)
     # the chosen design, re-measured, is what the result says, and meets the rule's conditions
     for name, lin in models.items():
         m = design_metrics(r.design, lin)

@@ -33,7 +33,7 @@ from .design import Design
 from .design_metrics import DesignMetrics, design_metrics
 from .loop_shaping import CROSSOVER, design_loop_shaping
 
-__all__ = ["CROSSOVER_SCALES", "TRACKING_TOLERANCE", "ModelSetDesign", "design_for_models"]
+__all__ = ["CROSSOVER_SCALES", "TRACKING_TOLERANCE", "ModelSetDesign", "crossover_scale", "design_for_models"]
 
 #: Multiples of `CROSSOVER` tried by `design_for_models`.
 CROSSOVER_SCALES = (1.0, 1.25, 1.5, 1.75, 2.0, 2.5)
@@ -73,6 +73,13 @@ class ModelSetDesign:
         """Largest peak off-axis ratio over the first second over the set (the rule's
         measure)."""
         return max(m.peak_off_axis_1s for m in self.metrics.values())
+
+
+def crossover_scale(design: Design) -> float:
+    """The crossover multiple s of a loop-shaping design (its roll crossover over
+    `CROSSOVER`'s); NaN for a design without a crossover (LQR, mixed sensitivity)."""
+    crossover = design.weights.get("crossover") if isinstance(design.weights, dict) else None
+    return crossover["phi"] / CROSSOVER["phi"] if crossover else math.nan
 
 
 def _acceptable(metrics: Mapping[str, DesignMetrics]) -> bool:

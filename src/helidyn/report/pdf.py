@@ -1694,10 +1694,9 @@ def _short_design_name(name: str, design) -> str:
     inflow-set design with the crossover multiple it chose."""
     short = name.replace("loop shaping", "LS").replace(" mixed sensitivity", " MS")
     if name == _INFLOW_SET:
-        from ..analysis.loop_shaping import CROSSOVER
+        from ..analysis.model_set import crossover_scale
 
-        scale = design.weights["crossover"]["phi"] / CROSSOVER["phi"]
-        short = short.replace(", inflow set", f"\nset ×{scale:g}")
+        short = short.replace(", inflow set", f"\nset ×{crossover_scale(design):g}")
     return short
 
 
