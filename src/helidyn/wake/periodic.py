@@ -103,28 +103,43 @@ class _RecycledSpace:
     def __init__(self, limit: int = 800, independence: float = 1e-6):
         self.limit = int(limit)
         self.independence = float(independence)
-        self.Q = self.Y = None
+        self.size = 0  # pairs kept
+        self._q = self._y = None  # column buffers, grown by doubling
 
     @property
-    def size(self) -> int:
-        """Pairs kept."""
-        return 0 if self.Q is None else self.Q.shape[1]
+    def Q(self):
+        """Orthonormal J Y, shape (n, size), or None while empty."""
+        return None if self.size == 0 else self._q[:, : self.size]
+
+    @property
+    def Y(self):
+        """The vectors whose products are Q, shape (n, size), or None while empty."""
+        return None if self.size == 0 else self._y[:, : self.size]
+
+    def _append(self, q, y) -> None:
+        if self._q is None or self.size == self._q.shape[1]:
+            cap = min(self.limit, max(32, 2 * self.size))
+            grown_q, grown_y = np.empty((q.size, cap)), np.empty((y.size, cap))
+            if self.size:
+                grown_q[:, : self.size], grown_y[:, : self.size] = self.Q, self.Y
+            self._q, self._y = grown_q, grown_y
+        self._q[:, self.size], self._y[:, self.size] = q, y
+        self.size += 1
 
     def _add(self, pairs) -> None:
         for v, jv in pairs:
             if self.size >= self.limit:
                 return
             before = float(np.linalg.norm(jv))
-            if self.Q is not None:
+            if self.size:
+                Q, Y = self.Q, self.Y
                 for _ in range(2):
-                    c = self.Q.T @ jv
-                    jv, v = jv - self.Q @ c, v - self.Y @ c
+                    c = Q.T @ jv
+                    jv, v = jv - Q @ c, v - Y @ c
             norm = float(np.linalg.norm(jv))
             if not norm > self.independence * before:  # what is left is the products' difference error
                 continue
-            q, y = (jv / norm)[:, None], (v / norm)[:, None]
-            self.Q = q if self.Q is None else np.hstack([self.Q, q])
-            self.Y = y if self.Y is None else np.hstack([self.Y, y])
+            self._append(jv / norm, v / norm)
 
     def solve(self, operator, b, rtol: float, max_products: int, gmres_solve):
         """(x, products) with ‖J x − b‖ ≲ `rtol` ‖b‖; `gmres_solve` is
@@ -137,7 +152,7 @@ class _RecycledSpace:
             pairs.append((v, jv.copy()))  # GMRES orthogonalises its product in place
             return jv
 
-        if self.Q is None:
+        if self.size == 0:
             x, n = gmres_solve(LinearOperator(operator.shape, matvec=matvec, dtype=float), b, rtol, max_products)
         else:
             Q, Y = self.Q, self.Y
