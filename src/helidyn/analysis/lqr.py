@@ -2,7 +2,13 @@
 
 The design model's states are fed back (a full or reduced model), with optional
 integral action on chosen states (attitude command: φ, θ; rate command: p, q, r): the
-augmented state ż = r − C_i x, u = −K [x; z].
+augmented state ż = r − C_i x, u = −K [x; z] = −K_x x − K_z z. The command r enters
+either through the integrators alone (``command="integral"``: the response is as slow
+as the integral loop) or also as the set-point of the tracked states
+(``command="error"``, the servo form: u = −K_x (x − C_iᵀ r) − K_z z; Franklin, Powell &
+Emami-Naeini, *Feedback Control of Dynamic Systems*, §7.9). Both have the integrators'
+exact DC gain on any plant the loop keeps stable; the servo form adds a feedthrough
+from the command that makes the response as fast as the state-feedback loop.
 """
 
 from __future__ import annotations
@@ -30,7 +36,7 @@ LQR_CONTROL_SCALE = 0.01
 
 
 def design_lqr(lin: LinearModel, *, Q=None, R=None, integral=("phi", "theta"), feedback=None,
-               inputs=PILOT_INPUTS, integral_scale: float = 0.05) -> Design:
+               inputs=PILOT_INPUTS, integral_scale: float = 0.05, command: str = "integral") -> Design:
     """Linear-quadratic regulator with integral action.
 
     Parameters
@@ -51,6 +57,9 @@ def design_lqr(lin: LinearModel, *, Q=None, R=None, integral=("phi", "theta"), f
         Controls used.
     integral_scale : float
         Bryson scale of the integrals [rad s].
+    command : {"integral", "error"}
+        How the command enters (module notes): through the integrators only, or also
+        as the tracked states' set-point (the servo form).
 
     Returns
     -------
@@ -62,7 +71,8 @@ def design_lqr(lin: LinearModel, *, Q=None, R=None, integral=("phi", "theta"), f
     AnalysisError
         If `feedback` is not every state of `lin`, a name in `integral`, `feedback`
         or `inputs` is not the model's, `integral_scale` is not a positive number, or
-        `Q` or `R` has the wrong shape or non-finite entries (a `ValueError`).
+        `Q` or `R` has the wrong shape or non-finite entries, or `command` is not one
+        of its choices (a `ValueError`).
     AnalysisTypeError
         If `lin` is not a linear model (a `TypeError`).
     """
@@ -76,6 +86,8 @@ def design_lqr(lin: LinearModel, *, Q=None, R=None, integral=("phi", "theta"), f
     if feedback is not None:
         feedback = _names("feedback", feedback, lin.states, "state", error=AnalysisError)
     integral_scale = _positive("integral_scale", integral_scale, unit=" [rad s]", error=AnalysisError)
+    if command not in ("integral", "error"):
+        raise AnalysisError(f"command must be 'integral' or 'error'; got {command!r}")
     A, B = plant_matrices(lin, inputs)
     n, m = B.shape
     fb = list(lin.states) if feedback is None else list(feedback)
@@ -89,12 +101,13 @@ def design_lqr(lin: LinearModel, *, Q=None, R=None, integral=("phi", "theta"), f
     K = np.asarray(K)
     Acl = Aa - Ba @ K
     margins = loop_margins(lambda w: _state_feedback_loop(Aa, Ba, K, w), inputs)
-    return Design(kind="lqr", controller=_controller(lin.states, integral, inputs, Ci, K),
-                  closed_loop=_closed_loop(lin.states, integral, inputs, Acl, K),
+    servo = command == "error"
+    return Design(kind="lqr", controller=_controller(lin.states, integral, inputs, Ci, K, servo),
+                  closed_loop=_closed_loop(lin.states, integral, inputs, Acl, Ba, K, Ci, servo),
                   closed_loop_eigenvalues=np.linalg.eigvals(Acl),
                   margins=margins, gamma=math.nan, gamma_output_feedback=math.nan, K=K,
                   feedback_states=tuple(lin.states), tracked=integral, inputs=tuple(inputs),
-                  weights={"Q": Q, "R": R}, plant=lin)
+                  weights={"Q": Q, "R": R, "command": command}, plant=lin)
 
 
 def _augment(A: np.ndarray, B: np.ndarray, Ci: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -128,30 +141,41 @@ def _default_weights(states, integral, m: int, Q, R, integral_scale: float) -> t
     return out[0], out[1]
 
 
-def _controller(states, integral, inputs, Ci: np.ndarray, K: np.ndarray):
+def _command_gain(K: np.ndarray, Ci: np.ndarray, servo: bool) -> np.ndarray:
+    """The feedthrough from the commands to the controls, shape (m, n_i): K_x C_iᵀ in
+    the servo form, zero otherwise."""
+    n = Ci.shape[1]
+    return K[:, :n] @ Ci.T if servo else np.zeros((K.shape[0], Ci.shape[0]))
+
+
+def _controller(states, integral, inputs, Ci: np.ndarray, K: np.ndarray, servo: bool = False):
     """The controller: inputs [r (n_i); x (n)], state z, ż = r − C_i x,
-    u = −K_x x − K_z z."""
+    u = −K_x x − K_z z (+ K_x C_iᵀ r in the servo form)."""
     import control
 
-    n, ni, m = len(states), len(integral), K.shape[0]
+    n, ni = len(states), len(integral)
     Kx, Kz = K[:, :n], K[:, n:]
     if not ni:
         return control.ss([], [], [], -Kx, inputs=list(states), outputs=list(inputs))
     cmd = [f"{s}_cmd" for s in integral]
-    return control.ss(np.zeros((ni, ni)), np.hstack([np.eye(ni), -Ci]), -Kz, np.hstack([np.zeros((m, ni)), -Kx]),
+    return control.ss(np.zeros((ni, ni)), np.hstack([np.eye(ni), -Ci]), -Kz,
+                      np.hstack([_command_gain(K, Ci, servo), -Kx]),
                       inputs=cmd + list(states), outputs=list(inputs), states=[f"int_{s}" for s in integral])
 
 
-def _closed_loop(states, integral, inputs, Acl: np.ndarray, K: np.ndarray):
-    """The closed loop on the design model, from the commands to its states and the
-    controls."""
+def _closed_loop(states, integral, inputs, Acl: np.ndarray, Ba: np.ndarray, K: np.ndarray, Ci: np.ndarray,
+                 servo: bool = False):
+    """The closed loop on the design model (augmented input matrix `Ba`, shape
+    (n + n_i, m)), from the commands to its states and the controls."""
     import control
 
     n, ni = len(states), len(integral)
-    Bcl = np.vstack([np.zeros((n, ni)), np.eye(ni)])
+    Kr = _command_gain(K, Ci, servo)
+    Bcl = np.vstack([np.zeros((n, ni)), np.eye(ni)]) + Ba @ Kr
     Ccl = np.vstack([np.hstack([np.eye(n), np.zeros((n, ni))]), -K])
-    return control.ss(Acl, Bcl, Ccl, 0, inputs=[f"{s}_cmd" for s in integral], outputs=list(states) + list(inputs),
-                      states=list(states) + [f"int_{s}" for s in integral])
+    Dcl = np.vstack([np.zeros((n, ni)), Kr])
+    return control.ss(Acl, Bcl, Ccl, Dcl, inputs=[f"{s}_cmd" for s in integral],
+                      outputs=list(states) + list(inputs), states=list(states) + [f"int_{s}" for s in integral])
 
 
 def _state_feedback_loop(A, B, K, w):

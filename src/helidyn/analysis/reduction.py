@@ -32,7 +32,7 @@ from ..errors import AnalysisError, AnalysisTypeError
 from ..linear_system import LinearSystem, register, stored
 
 __all__ = ["ReducedModel", "reduce", "refer_to_aircraft_cg", "frequency_response_error", "modal_state_names",
-           "RIGID_BODY", "RIGID_BODY_WITH_HEADING", "PILOT_INPUTS", "flap_states"]
+           "RIGID_BODY", "RIGID_BODY_WITH_HEADING", "PILOT_INPUTS", "flap_states", "rotor_states"]
 
 #: Padfield's 8-state rigid-body order (App. 4B).
 RIGID_BODY = ("u", "w", "q", "theta", "v", "p", "phi", "r")
@@ -174,7 +174,39 @@ def flap_states(lin: LinearSystem) -> tuple[str, ...]:
     return names
 
 
-_KEEP_CHOICES = "'rigid_body', 'rigid_body_with_heading', 'rigid_body_with_flap' or a list of state names"
+def rotor_states(lin: LinearSystem) -> tuple[str, ...]:
+    """The rotor states a rotor-state-feedback design measures: the first flap mode's
+    collective and cyclic multiblade coordinates and their rates, i.e. coning and the
+    tip-path plane's tilt (on the UH-60A, whose first mode is the lag mode: ("q2_0",
+    "q2_1c", "q2_1s", "qd2_0", "qd2_1c", "qd2_1s")).
+
+    Why coning besides the cyclic flap (`flap_states`), measured on the UH-60A with
+    `helidyn.analysis.rotor_state_feedback`'s weights and their neighbours (rotor scale
+    ×0.3 to ×3, control scale ×1 to ×2) at 0, 40, 80 and 120 kt on the full models with
+    dynamic inflow, K_R = 1.5 and the free wake: with coning every design keeps every
+    model stable and the peak off-axis response within 0.11; with the cyclic flap alone
+    they stay stable but the peak reaches 0.26. Adding the first lag mode's cyclic
+    coordinates destabilises a coning–lag mode at 80 and 120 kt for some of those
+    weights (+5.1 1/s at 80 kt), so they are not measured.
+
+    Raises
+    ------
+    AnalysisError
+        If the model names no first flap mode or lacks its coordinates.
+    """
+    modes = tuple(getattr(lin, "rotor_modes", ()) or ())
+    if "flap1" not in modes:
+        raise AnalysisError(f"the model names no first flap mode (its rotor modes: {modes or 'none'})")
+    k = modes.index("flap1") + 1
+    names = tuple(f"{q}{k}_{h}" for q in ("q", "qd") for h in ("0", "1c", "1s"))
+    missing = [s for s in names if s not in lin.states]
+    if missing:
+        raise AnalysisError(f"the model lacks the rotor coordinates {missing}")
+    return names
+
+
+_KEEP_CHOICES = ("'rigid_body', 'rigid_body_with_heading', 'rigid_body_with_flap', 'rigid_body_with_rotor' or a "
+                 "list of state names")
 
 
 def _keep_list(lin: LinearSystem, keep) -> list[str]:
@@ -182,6 +214,8 @@ def _keep_list(lin: LinearSystem, keep) -> list[str]:
         table = {"rigid_body": RIGID_BODY, "rigid_body_with_heading": RIGID_BODY_WITH_HEADING}
         if keep == "rigid_body_with_flap":
             table[keep] = RIGID_BODY + flap_states(lin)
+        elif keep == "rigid_body_with_rotor":
+            table[keep] = RIGID_BODY + rotor_states(lin)
         if keep not in table:
             raise AnalysisError(f"keep must be {_KEEP_CHOICES}; got {keep!r}")
         keep = table[keep]
@@ -204,10 +238,11 @@ def reduce(lin: LinearSystem, *, keep="rigid_body", method: str = "residualize",
     Parameters
     ----------
     lin : LinearSystem
-    keep : "rigid_body", "rigid_body_with_heading", "rigid_body_with_flap" or sequence of str
+    keep : "rigid_body", "rigid_body_with_heading", "rigid_body_with_flap", "rigid_body_with_rotor" or sequence of str
         States kept, in the order given ("rigid_body" is Padfield's
         [u w q θ v p φ r]; "rigid_body_with_flap" adds the first flap mode's cyclic
-        coordinates and rates, `flap_states`), for residualisation and truncation; for
+        coordinates and rates, `flap_states`; "rigid_body_with_rotor" the first flap
+        mode's collective and cyclic coordinates and rates, `rotor_states`), for residualisation and truncation; for
         balanced and modal reduction they are the outputs.
     method : {"residualize", "truncate", "balanced", "modal"}
     order : int, optional

@@ -1,0 +1,116 @@
+"""Attitude command / attitude hold by LQR with rotor-state feedback.
+
+The controller measures, besides the rigid-body states, the rotor's first flap mode in
+multiblade coordinates, coning and the tip-path plane's tilt, with their rates
+(`helidyn.analysis.reduction.rotor_states`; on a rotor, blade-root flap sensors and the
+multiblade transform). Rotor-state feedback for helicopter flight control: Hall &
+Bryson, *Inclusion of rotor dynamics in controller design for helicopters*, J. Aircraft
+10(4), 1973; Takahashi, *H∞ helicopter flight control law design with and without rotor
+state feedback*, JGCD 17(6), 1994.
+
+Why it is here (the thesis's point, Theodore 2000, Ch. 5): the inflow model changes the
+aircraft a controller sees, and it does so through the rotor, whose flap response to the
+body's motion is what the inflow models disagree on. A controller that sees only the
+body (`helidyn.analysis.loop_shaping`) must reject that disagreement at the attitude
+loops' bandwidth; one that sees the flap acts on it where it arises. Measured on the
+UH-60A (full 61-state models with dynamic inflow, with K_R = 1.5 and the thesis's free
+wake, at 0, 40, 80 and 120 kt; `studies/loop_shaping_uh60a.py`): the loop-shaping
+designs' off-axis response at 1 s reaches 0.13–0.25 of the on-axis one on the free-wake
+models; this design's stays within 0.045, and its peak over the first second within
+0.064, on all three inflow models at all four speeds, with 0.81–1.09 of the command
+reached at 1 s and the steady-state error zero.
+
+The design (`design_rotor_state_feedback`), one rule at every speed:
+
+1. *Design model*: the full model residualised to the rigid-body states and
+   `rotor_states` (``reduce(lin, keep="rigid_body_with_rotor")``, 14 states on the
+   UH-60A): the inflow, the lag and the higher blade modes quasi-steady.
+2. *Weights*, Bryson's rule (`ROTOR_STATE_BRYSON`): φ and θ 0.02 rad (about 1.1°, the
+   size of the attitude commands the off-axis goal is asked for), their integrals 0.02
+   rad s, p and q 0.05 rad/s, r 0.1 rad/s, u, v, w 1 m/s, each rotor coordinate and rate
+   `ROTOR_SCALE` modal units, the controls `LQR_CONTROL_SCALE` = 0.01 rad.
+3. *Servo form* (`design_lqr` with ``command="error"``): the gain acts on the error from
+   the commanded attitudes, and the integrators make the DC gain exactly I.
+
+How much the rule matters (measured on the models above): every combination of the rotor
+scale ×0.3 to ×3 and the control scale ×1 to ×2 keeps all three inflow models stable at all
+four speeds, with the peak off-axis response at most 0.11. The rotor coordinates must be
+weighted: with no weight on them the K_R models are not stabilised in hover, at 80 and
+at 120 kt (+1.6, +8.5, +3.0 1/s), nor the hover free wake (+0.44 1/s). With the default
+LQR scales of `design_lqr` (φ, θ 0.05 rad, p, q 0.1 rad/s, integrals 0.05 rad s) the
+response at 1 s is 0.54–0.82 of the command and the off-axis ratio up to 0.19.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import AnalysisError, AnalysisTypeError
+from ..linear_system import LinearSystem
+from .design import Design
+from .lqr import BRYSON, LQR_CONTROL_SCALE, design_lqr
+from .reduction import PILOT_INPUTS, RIGID_BODY, reduce, rotor_states
+
+__all__ = ["ROTOR_SCALE", "ROTOR_STATE_BRYSON", "design_rotor_state_feedback"]
+
+#: Bryson scale of each rotor modal coordinate [modal units] and rate [modal units/s]
+#: (module notes, step 2). On the UH-60A a unit of the first flap mode is 0.022 rad of
+#: tip flap, so 3.2 units are 0.07 rad (4°) of flap, and 0.07 rad/s of flap rate.
+ROTOR_SCALE = 3.2
+
+#: Bryson scales of the rigid-body states and the attitude integrals (module notes,
+#: step 2): [m/s], [rad/s], [rad], and "integral" [rad s].
+ROTOR_STATE_BRYSON = BRYSON | {"p": 0.05, "q": 0.05, "phi": 0.02, "theta": 0.02, "integral": 0.02}
+
+
+def design_rotor_state_feedback(lin: LinearSystem, *, inputs=PILOT_INPUTS, tracked=("phi", "theta"),
+                                rotor_scale: float = ROTOR_SCALE) -> Design:
+    """LQR attitude command / attitude hold with the rotor's flap and lag fed back.
+
+    Parameters
+    ----------
+    lin : LinearModel or ReducedModel
+        A model with the rotor states: the full model (residualised here to the
+        rigid-body and `rotor_states`, module notes step 1), or a model that has just
+        those states.
+    inputs : sequence of str
+        Controls (default θ0, θ1c, θ1s, θt).
+    tracked : (str, str)
+        The attitudes commanded, with integral action.
+    rotor_scale : float
+        Bryson scale of each rotor coordinate and rate [modal units] (`ROTOR_SCALE`).
+
+    Returns
+    -------
+    Design
+        ``kind="lqr"``, the controller's measured signals the design model's states
+        (the rotor ones in multiblade coordinates); ``weights`` holds "Q", "R",
+        "command" ("error"), "rule" and "rotor_scale".
+
+    Raises
+    ------
+    AnalysisError
+        If the model lacks a rigid-body or rotor state, or `rotor_scale` is not a
+        positive number.
+    AnalysisTypeError
+        If `lin` is not a linear model.
+    """
+    if not isinstance(lin, LinearSystem):
+        raise AnalysisTypeError(f"lin must be a helidyn linear model (LinearModel, ReducedModel); got "
+                                f"{type(lin).__name__}")
+    if isinstance(rotor_scale, bool) or not isinstance(rotor_scale, (int, float)) or not 0 < rotor_scale < np.inf:
+        raise AnalysisError(f"rotor_scale must be a positive number [modal units]; got {rotor_scale!r}")
+    tracked = tuple(tracked)
+    keep = RIGID_BODY + rotor_states(lin)
+    if tuple(lin.states) != keep:
+        missing = [s for s in RIGID_BODY if s not in lin.states]
+        if missing:
+            raise AnalysisError(f"lin lacks the rigid-body states {missing}")
+        lin = reduce(lin, keep=list(keep))
+    scales = [ROTOR_STATE_BRYSON.get(s, rotor_scale) for s in keep]
+    Q = np.diag([1.0 / x**2 for x in scales] + [1.0 / ROTOR_STATE_BRYSON["integral"] ** 2] * len(tracked))
+    R = np.eye(len(tuple(inputs))) / LQR_CONTROL_SCALE**2
+    design = design_lqr(lin, Q=Q, R=R, integral=tracked, inputs=inputs, command="error")
+    design.weights.update(rule="Bryson's rule, rotor-state feedback (helidyn.analysis.rotor_state_feedback)",
+                          rotor_scale=float(rotor_scale))
+    return design
