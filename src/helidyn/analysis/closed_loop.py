@@ -54,8 +54,10 @@ def simulate_closed_loop(design: Design, trim_result, full: LinearModel, command
     Parameters
     ----------
     design : Design
-        State-feedback designs (LQR, H∞ LMI) measure the rigid-body states; output
-        feedback (H∞ slycot) the tracked outputs.
+        State-feedback designs (LQR, H∞ LMI) measure the rigid-body states (and, with
+        rotor-state feedback, the blade modes' multiblade coordinates, taken from the
+        blades' states at each instant); output feedback (H∞ slycot) the tracked
+        outputs.
     trim_result : TrimResult
         The trim (keyword ``trim=`` is deprecated).
     full : LinearModel
@@ -148,15 +150,21 @@ def _closed_loop_rhs(design: Design, trim_result, r: np.ndarray):
     Kc = design.controller
     meas = [s for s in Kc.input_labels if not s.endswith("_cmd")]
     y_trim, u_trim = state_at(trim_result, 0.0)
-    im = [L.index(s) for s in meas]
+    body = [s for s in meas if s in L.names]
+    rotor = [s for s in meas if s not in L.names]
+    im = [L.index(s) for s in body]
+    order = [meas.index(s) for s in body + rotor]  # measured signals as [body; rotor] -> controller order
+    rotor_measurement = _rotor_measurement(trim_result, rotor) if rotor else None
     ic = [list(L.inputs).index(s) for s in design.inputs]
     Ak, Bk, Ck, Dk = (np.asarray(x, float) for x in (Kc.A, Kc.B, Kc.C, Kc.D))
+    nr = len(r)
+    Bk, Dk = Bk[:, list(range(nr)) + [nr + j for j in order]], Dk[:, list(range(nr)) + [nr + j for j in order]]
     omega = model.omega
     ns = L.n_states
 
     def f(ti, x):
         y, xk = x[:ns], x[ns:]
-        e_in = np.concatenate([r, y[im] - y_trim[im]])
+        e_in = np.concatenate([r, y[im] - y_trim[im]] + ([rotor_measurement(y, omega * ti)] if rotor else []))
         u = u_trim.copy()
         u[ic] += Ck @ xk + Dk @ e_in
         try:
@@ -166,6 +174,54 @@ def _closed_loop_rhs(design: Design, trim_result, r: np.ndarray):
         return np.concatenate([ydot, Ak @ xk + Bk @ e_in])
 
     return f, np.concatenate([y_trim, np.zeros(Ak.shape[0])]), y_trim
+
+
+def _rotor_measurement(trim_result, names, table_points: int = 720):
+    """A function (y, ψ) ↦ the multiblade coordinates `names` (e.g. "q2_1c", "qd2_0") of
+    the rotating-frame state y at azimuth ψ [rad], less those of the trim at the same ψ:
+    the perturbations the linear model's rotor states are, shape (len(names),).
+
+    q_NR = T(ψ)⁻¹ q_R and q̇_NR = T(ψ)⁻¹ (q̇_R − Ω T′(ψ) q_NR) (`helidyn.mbc`), applied to
+    y − y*(ψ). The periodic trim y*(ψ) is tabulated at `table_points` azimuths a
+    revolution and interpolated linearly (error below 4e-5 of its 1/rev amplitude).
+
+    Raises
+    ------
+    AnalysisError
+        If a name is not a multiblade coordinate of the model's blade modes.
+    """
+    from .. import mbc
+    from ..trim import _states
+
+    model = trim_result.model
+    L = model.layout
+    labels = mbc.harmonic_labels(L.n_blades)
+    picks = []
+    for name in names:
+        head, _, harmonic = name.partition("_")
+        velocity = head.startswith("qd")
+        digits = head[2:] if velocity else head[1:]
+        if not (head[:1] == "q" and digits.isdigit() and 1 <= int(digits) <= L.n_modes and harmonic in labels):
+            raise AnalysisError(f"the design measures {name!r}, which is neither a state of the nonlinear model nor "
+                                f"a multiblade coordinate of its {L.n_modes} blade modes")
+        picks.append((int(digits) - 1, labels.index(harmonic), velocity))
+    modes = sorted({k for k, _, _ in picks})
+    psi_table = 2 * np.pi * np.arange(table_points + 1) / table_points
+    y_table = _states(model, trim_result.condition, trim_result.x, trim_result.harmonics, psi_table)[0]
+    omega = model.omega
+
+    def measure(y, psi):
+        s = (psi % (2 * np.pi)) / (2 * np.pi) * table_points
+        j = min(int(s), table_points - 1)
+        dy = y - (y_table[j] + (s - j) * (y_table[j + 1] - y_table[j]))
+        T0, T1 = mbc.mbc_matrix(L.n_blades, psi), mbc.mbc_matrix(L.n_blades, psi, 1)
+        q_nr, qd_nr = {}, {}
+        for k in modes:
+            q_nr[k] = np.linalg.solve(T0, dy[L.displacements[k]])
+            qd_nr[k] = np.linalg.solve(T0, dy[L.velocities[k]] - omega * T1 @ q_nr[k])
+        return np.array([(qd_nr if velocity else q_nr)[k][h] for k, h, velocity in picks])
+
+    return measure
 
 
 def _moving_average(x: np.ndarray, window: int) -> np.ndarray:

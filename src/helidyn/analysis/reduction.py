@@ -184,10 +184,10 @@ def rotor_states(lin: LinearSystem) -> tuple[str, ...]:
     `helidyn.analysis.rotor_state_feedback`'s weights and their neighbours (rotor scale
     ×0.3 to ×3, control scale ×1 to ×2) at 0, 40, 80 and 120 kt on the full models with
     dynamic inflow, K_R = 1.5 and the free wake: with coning every design keeps every
-    model stable and the peak off-axis response within 0.11; with the cyclic flap alone
-    they stay stable but the peak reaches 0.26. Adding the first lag mode's cyclic
-    coordinates destabilises a coning–lag mode at 80 and 120 kt for some of those
-    weights (+5.1 1/s at 80 kt), so they are not measured.
+    model stable and the peak off-axis response over the first second within 0.12; with
+    the cyclic flap alone they stay stable but the peak reaches 0.26. With the first lag
+    mode's cyclic coordinates in place of coning, a coning–lag mode goes unstable at 80
+    and 120 kt for some of those weights (+5.1 1/s at 80 kt).
 
     Raises
     ------

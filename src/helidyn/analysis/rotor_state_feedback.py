@@ -16,29 +16,31 @@ loops' bandwidth; one that sees the flap acts on it where it arises. Measured on
 UH-60A (full 61-state models with dynamic inflow, with K_R = 1.5 and the thesis's free
 wake, at 0, 40, 80 and 120 kt; `studies/loop_shaping_uh60a.py`): the loop-shaping
 designs' off-axis response at 1 s reaches 0.13–0.25 of the on-axis one on the free-wake
-models; this design's stays within 0.045, and its peak over the first second within
-0.064, on all three inflow models at all four speeds, with 0.81–1.09 of the command
-reached at 1 s and the steady-state error zero.
+models; this design's stays within 0.076, and its peak over the first second within
+0.076, on all three inflow models at all four speeds, with 0.64–0.88 of the command
+reached at 1 s, an overshoot of at most 8 % and the steady-state error zero.
 
 The design (`design_rotor_state_feedback`), one rule at every speed:
 
 1. *Design model*: the full model residualised to the rigid-body states and
    `rotor_states` (``reduce(lin, keep="rigid_body_with_rotor")``, 14 states on the
    UH-60A): the inflow, the lag and the higher blade modes quasi-steady.
-2. *Weights*, Bryson's rule (`ROTOR_STATE_BRYSON`): φ and θ 0.02 rad (about 1.1°, the
-   size of the attitude commands the off-axis goal is asked for), their integrals 0.02
-   rad s, p and q 0.05 rad/s, r 0.1 rad/s, u, v, w 1 m/s, each rotor coordinate and rate
+2. *Weights*, Bryson's rule (`ROTOR_STATE_BRYSON`): φ and θ 0.015 rad (about 0.9°, the
+   size of the attitude commands the off-axis goal is asked for), their integrals 0.1
+   rad s (lighter integrals overshoot: 0.02 rad s gives 0.8–0.98 of the command at 1 s
+   but 25–34 % overshoot), p and q 0.05 rad/s, r 0.1 rad/s, u, v, w 1 m/s, each rotor coordinate and rate
    `ROTOR_SCALE` modal units, the controls `LQR_CONTROL_SCALE` = 0.01 rad.
 3. *Servo form* (`design_lqr` with ``command="error"``): the gain acts on the error from
    the commanded attitudes, and the integrators make the DC gain exactly I.
 
 How much the rule matters (measured on the models above): every combination of the rotor
 scale ×0.3 to ×3 and the control scale ×1 to ×2 keeps all three inflow models stable at all
-four speeds, with the peak off-axis response at most 0.11. The rotor coordinates must be
-weighted: with no weight on them the K_R models are not stabilised in hover, at 80 and
-at 120 kt (+1.6, +8.5, +3.0 1/s), nor the hover free wake (+0.44 1/s). With the default
-LQR scales of `design_lqr` (φ, θ 0.05 rad, p, q 0.1 rad/s, integrals 0.05 rad s) the
-response at 1 s is 0.54–0.82 of the command and the off-axis ratio up to 0.19.
+four speeds, with the peak off-axis response at most 0.12 and the overshoot at most 11 %.
+The rotor coordinates must be weighted: with no weight on them the K_R models are not
+stabilised in hover, at 80 and at 120 kt (+1.6, +8.5, +3.0 1/s), nor the hover free wake
+(+0.44 1/s). With the default LQR scales of `design_lqr` (φ, θ 0.05 rad, p, q 0.1 rad/s,
+integrals 0.05 rad s) the response at 1 s is 0.54–0.82 of the command and the off-axis
+ratio up to 0.19.
 """
 
 from __future__ import annotations
@@ -60,7 +62,7 @@ ROTOR_SCALE = 3.2
 
 #: Bryson scales of the rigid-body states and the attitude integrals (module notes,
 #: step 2): [m/s], [rad/s], [rad], and "integral" [rad s].
-ROTOR_STATE_BRYSON = BRYSON | {"p": 0.05, "q": 0.05, "phi": 0.02, "theta": 0.02, "integral": 0.02}
+ROTOR_STATE_BRYSON = BRYSON | {"p": 0.05, "q": 0.05, "phi": 0.015, "theta": 0.015, "integral": 0.1}
 
 
 def design_rotor_state_feedback(lin: LinearSystem, *, inputs=PILOT_INPUTS, tracked=("phi", "theta"),
