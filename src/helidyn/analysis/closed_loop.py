@@ -176,14 +176,14 @@ def _closed_loop_rhs(design: Design, trim_result, r: np.ndarray):
     return f, np.concatenate([y_trim, np.zeros(Ak.shape[0])]), y_trim
 
 
-def _rotor_measurement(trim_result, names, table_points: int = 720):
+def _rotor_measurement(trim_result, names):
     """A function (y, ψ) ↦ the multiblade coordinates `names` (e.g. "q2_1c", "qd2_0") of
     the rotating-frame state y at azimuth ψ [rad], less those of the trim at the same ψ:
     the perturbations the linear model's rotor states are, shape (len(names),).
 
     q_NR = T(ψ)⁻¹ q_R and q̇_NR = T(ψ)⁻¹ (q̇_R − Ω T′(ψ) q_NR) (`helidyn.mbc`), applied to
-    y − y*(ψ). The periodic trim y*(ψ) is tabulated at `table_points` azimuths a
-    revolution and interpolated linearly (error below 4e-5 of its 1/rev amplitude).
+    y − y*(ψ). The periodic trim y*(ψ) is a Fourier series of the trim's harmonics, taken
+    exactly from its values at 4H + 8 azimuths (H the trim's harmonics).
 
     Raises
     ------
@@ -205,21 +205,23 @@ def _rotor_measurement(trim_result, names, table_points: int = 720):
             raise AnalysisError(f"the design measures {name!r}, which is neither a state of the nonlinear model nor "
                                 f"a multiblade coordinate of its {L.n_modes} blade modes")
         picks.append((int(digits) - 1, labels.index(harmonic), velocity))
-    modes = sorted({k for k, _, _ in picks})
-    psi_table = 2 * np.pi * np.arange(table_points + 1) / table_points
-    y_table = _states(model, trim_result.condition, trim_result.x, trim_result.harmonics, psi_table)[0]
+    modes = sorted({mode for mode, _, _ in picks})
+    n = 4 * trim_result.harmonics + 8
+    samples = _states(model, trim_result.condition, trim_result.x, trim_result.harmonics,
+                      2 * np.pi * np.arange(n) / n)[0]
+    coefficients = np.fft.rfft(samples, axis=0) / n  # (n//2 + 1, n_states)
+    harmonic_numbers = np.arange(coefficients.shape[0])
+    fold = np.where((harmonic_numbers == 0) | (2 * harmonic_numbers == n), 1.0, 2.0)
     omega = model.omega
 
     def measure(y, psi):
-        s = (psi % (2 * np.pi)) / (2 * np.pi) * table_points
-        j = min(int(s), table_points - 1)
-        dy = y - (y_table[j] + (s - j) * (y_table[j + 1] - y_table[j]))
+        dy = y - np.real((fold * np.exp(1j * harmonic_numbers * psi)) @ coefficients)
         T0, T1 = mbc.mbc_matrix(L.n_blades, psi), mbc.mbc_matrix(L.n_blades, psi, 1)
         q_nr, qd_nr = {}, {}
-        for k in modes:
-            q_nr[k] = np.linalg.solve(T0, dy[L.displacements[k]])
-            qd_nr[k] = np.linalg.solve(T0, dy[L.velocities[k]] - omega * T1 @ q_nr[k])
-        return np.array([(qd_nr if velocity else q_nr)[k][h] for k, h, velocity in picks])
+        for mode in modes:
+            q_nr[mode] = np.linalg.solve(T0, dy[L.displacements[mode]])
+            qd_nr[mode] = np.linalg.solve(T0, dy[L.velocities[mode]] - omega * T1 @ q_nr[mode])
+        return np.array([(qd_nr if velocity else q_nr)[mode][h] for mode, h, velocity in picks])
 
     return measure
 

@@ -186,8 +186,9 @@ def rotor_states(lin: LinearSystem) -> tuple[str, ...]:
     dynamic inflow, K_R = 1.5 and the free wake: with coning every design keeps every
     model stable and the peak off-axis response over the first second within 0.12; with
     the cyclic flap alone they stay stable but the peak reaches 0.26. With the first lag
-    mode's cyclic coordinates in place of coning, a coning–lag mode goes unstable at 80
-    and 120 kt for some of those weights (+5.1 1/s at 80 kt).
+    mode's cyclic coordinates in place of coning, a coning–lag mode near 30 rad/s goes
+    unstable for some of those weights (at 80 kt with the control scale doubled, +4.6
+    1/s on dynamic inflow; at every speed with the rotor scale ×0.3).
 
     Raises
     ------

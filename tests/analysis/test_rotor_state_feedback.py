@@ -1,0 +1,120 @@
+"""Rotor-state-feedback LQR (`helidyn.analysis.rotor_state_feedback`) and the LQR's
+servo form."""
+
+import math
+
+import numpy as np
+import pytest
+
+from helidyn import design_lqr, reduce
+from helidyn.analysis.closed_loop import _rotor_measurement, simulate_closed_loop
+from helidyn.analysis.design import evaluate
+from helidyn.analysis.design_metrics import design_metrics
+from helidyn.analysis.reduction import RIGID_BODY, rotor_states
+from helidyn.analysis.rotor_state_feedback import design_rotor_state_feedback
+from helidyn.errors import AnalysisError, AnalysisTypeError
+from tests.conftest import toy_linear_model
+
+
+@pytest.fixture(scope="module")
+def rsf_designs(uh60a_lin):
+    return {kt: design_rotor_state_feedback(lin) for kt, lin in uh60a_lin.items()}
+
+
+def test_rotor_states_are_the_first_flap_modes_coning_and_tilt(uh60a_lin):
+    # the UH-60A's first blade mode is the lag mode, its second the first flap mode
+    lin = uh60a_lin[0]
+    assert lin.rotor_modes[:2] == ("lag1", "flap1")
+    assert rotor_states(lin) == ("q2_0", "q2_1c", "q2_1s", "qd2_0", "qd2_1c", "qd2_1s")
+    assert reduce(lin, keep="rigid_body_with_rotor").states == RIGID_BODY + rotor_states(lin)
+
+
+@pytest.mark.parametrize("kt", [0, 80])
+def test_rotor_state_feedback_tracks_and_decouples_on_the_full_model(uh60a_lin, rsf_designs, kt):
+    """The issue's goal on the full 61-state model: stable, zero steady-state error,
+    off-axis below 10 % of on-axis at 1 s (and over the whole first second)."""
+    d = rsf_designs[kt]
+    assert d.stable and len(d.plant.states) == 14
+    m = design_metrics(d, uh60a_lin[kt])
+    assert m.slowest_root < 0
+    assert m.steady_state_error < 1e-8
+    assert m.peak_off_axis_1s < 0.10
+    assert 0.5 < m.on_axis_1s < 1.1
+
+
+def test_servo_form_is_the_integral_form_plus_the_set_point_feedthrough(uh60a_lin):
+    red = reduce(uh60a_lin[80])
+    plain, servo = design_lqr(red), design_lqr(red, command="error")
+    np.testing.assert_array_equal(plain.K, servo.K)
+    ins = list(servo.controller.input_labels)
+    D = np.asarray(servo.controller.D)
+    for a in ("phi", "theta"):
+        # u = −K_x (x − x_r) − K_z z: the command's column is minus the attitude's
+        np.testing.assert_allclose(D[:, ins.index(f"{a}_cmd")], -D[:, ins.index(a)], rtol=0, atol=0)
+        assert not np.any(np.asarray(plain.controller.D)[:, ins.index(f"{a}_cmd")])
+    # the design's own closed loop is the controller closed around the design model
+    t = np.linspace(0, 2, 101)
+    import control
+
+    own, closed = servo.closed_loop, evaluate(servo, red)
+    for j, a in enumerate(("phi", "theta")):
+        U = np.zeros((2, t.size))
+        U[j] = 1.0
+        y_own = control.forced_response(own, T=t, U=U).outputs[list(own.output_labels).index(a)]
+        U2 = np.zeros((closed.ninputs, t.size))
+        U2[list(closed.input_labels).index(f"{a}_cmd")] = 1.0
+        y_cl = control.forced_response(closed, T=t, U=U2).outputs[list(closed.output_labels).index(a)]
+        np.testing.assert_allclose(y_own, y_cl, atol=1e-9)
+    # exact DC gain on the design model, faster than the integral form at 1 s
+    assert design_metrics(servo, red).steady_state_error < 1e-9
+    assert design_metrics(servo, red).on_axis_1s > design_metrics(plain, red).on_axis_1s
+
+
+def test_rotor_measurement_inverts_the_multiblade_transform(uh60a_model, uh60a_trims):
+    """y = y*(ψ) + 𝒯(ψ) x_NR (`helidyn.mbc.state_transform`) measures x_NR's rotor
+    coordinates at any azimuth; the trim itself measures zero."""
+    from helidyn import mbc
+    from helidyn.trim import state_at
+
+    tr = uh60a_trims[80]
+    L = uh60a_model.layout
+    names = ["q2_0", "q2_1c", "q2_1s", "qd2_0", "qd2_1c", "qd2_1s", "q1_d", "qd3_1s"]
+    measure = _rotor_measurement(tr, names)
+    rng = np.random.default_rng(3)
+    for psi in (0.0, 0.3141, 2.0001, 5.9):
+        y_trim = state_at(tr, psi)[0]
+        np.testing.assert_allclose(measure(y_trim, psi), 0.0, atol=1e-12 * np.abs(y_trim).max())
+        T, _ = mbc.state_transform(L.n_states, L.displacements, L.velocities, psi, uh60a_model.omega)
+        x_nr = 1e-3 * rng.standard_normal(L.n_states)
+        y = y_trim + T @ x_nr
+        labels = mbc.harmonic_labels(L.n_blades)
+        expected = [x_nr[(L.velocities if n.startswith("qd") else L.displacements)
+                         [int(n.split("_")[0].lstrip("qd")) - 1, labels.index(n.split("_")[1])]] for n in names]
+        np.testing.assert_allclose(measure(y, psi), expected, rtol=1e-9, atol=1e-14)
+
+
+def test_rotor_state_feedback_on_the_nonlinear_model_follows_the_linear(uh60a_lin, uh60a_trims, rsf_designs):
+    """Hover, 0.01 rad roll step, 1.5 s: the blades' multiblade coordinates fed back at
+    each instant; nonlinear and linear within 5 % of the peak."""
+    r = simulate_closed_loop(rsf_designs[0], uh60a_trims[0], uh60a_lin[0], {"phi": 0.01}, t_end=1.5)
+    assert r.difference("phi") < 0.05
+    assert abs(r.nonlinear[-1, r.outputs.index("phi")] / 0.01 - 1.0) < 0.3
+
+
+def test_rotor_state_feedback_errors(uh60a_lin):
+    with pytest.raises(AnalysisTypeError, match="lin must be"):
+        design_rotor_state_feedback("model")
+    for bad in (0.0, -1.0, math.nan, "3", True):
+        with pytest.raises(AnalysisError, match="rotor_scale"):
+            design_rotor_state_feedback(uh60a_lin[0], rotor_scale=bad)
+    toy = toy_linear_model(-np.eye(8), np.ones((8, 4)), RIGID_BODY)
+    with pytest.raises(AnalysisError, match="no first flap mode"):
+        design_rotor_state_feedback(toy)
+    with pytest.raises(AnalysisError, match="command must be"):
+        design_lqr(reduce(uh60a_lin[0]), command="servo")
+
+
+def test_rotor_measurement_names_a_bad_signal(uh60a_trims):
+    for bad in ("q9_1c", "qd2_2c", "beta_1c", "q2"):
+        with pytest.raises(AnalysisError, match=repr(bad)):
+            _rotor_measurement(uh60a_trims[0], [bad])
