@@ -7,7 +7,10 @@ weights by one rule at every speed), its two-degree-of-freedom form
 model-following form ("loop shaping MF", ``model_following=True``: the same feedback on
 the error from the reference model, a feedforward through the design model's inverse),
 the mixed-sensitivity
-design (`design_hinf`) and the LQR (`design_lqr`). For each: ε (loop shaping), phase and
+design (`design_hinf`), the LQR (`design_lqr`) and the LQR with rotor-state feedback
+("LQR rotor-state", `design_rotor_state_feedback`: the first flap mode's coning and
+tip-path-plane tilt measured besides the rigid-body states, on a 14-state design model).
+For each: ε (loop shaping), phase and
 gain margins per loop, the slowest closed-loop root on the design model, on the full
 model and on the full model with Keller's wake curvature (K_R = 1.5), the steady-state
 attitude error and the off-axis ratio at 1 s on the full model; then the ν-gap between the dynamic-inflow and
@@ -57,6 +60,7 @@ from helidyn.analysis.design_metrics import (BLEND_SPAN, blend_stability_interva
                                              generalized_margin)
 from helidyn.analysis.loop_shaping import design_loop_shaping
 from helidyn.analysis.model_set import crossover_scale, design_for_models
+from helidyn.analysis.rotor_state_feedback import design_rotor_state_feedback
 from helidyn.analysis.robustness import leak_integrators, nu_gap
 from helidyn.report.layout import text_pages
 from helidyn.report.pdf import GENHEL_WAKE_CURVATURE_LIMIT_KT, write_pdf
@@ -134,7 +138,8 @@ def designs(full, central=None, model_set=None):
                         ("loop shaping 2-DOF", lambda: design_loop_shaping(red, degrees_of_freedom=2)),
                         ("loop shaping MF", lambda: design_loop_shaping(red, model_following=True)),
                         ("H-inf mixed sens.", lambda: design_hinf(red, method="slycot")),
-                        ("LQR", lambda: design_lqr(red9))) + central_design:
+                        ("LQR", lambda: design_lqr(red9)),
+                        ("LQR rotor-state", lambda: design_rotor_state_feedback(full))) + central_design:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             try:
@@ -196,8 +201,6 @@ def run(speeds_kt, cache=None, *, free_wake=False, smoke=False):
     for kt, lins in linear_models(speeds_kt, cache, free_wake=free_wake, smoke=smoke).items():
         trim_result = trim(model, FlightCondition(speed=kt * KNOT))  # the dynamic-inflow models' trim
         full, full_kr = lins["dyn"], lins["kr"]
-        red_kr = reduce(full_kr)
-        red9_kr = reduce(full_kr, keep="rigid_body_with_heading")
         central = model_set = None
         if "fw" in lins:  # every inflow model of this speed: dynamic inflow, the free wake, K_R where GenHel has it
             model_set = {"dynamic inflow": full, "free wake": lins["fw"]}
@@ -210,11 +213,11 @@ def run(speeds_kt, cache=None, *, free_wake=False, smoke=False):
                 continue
             m = design_metrics(d, full)
             m_kr = design_metrics(d, full_kr)
-            other = red9_kr if name == "LQR" else red_kr
+            other = reduce(full_kr, keep=list(d.plant.states))  # the K_R model as the design's feedback sees it
             b = generalized_margin(d)
             gap = design_nu_gap(d, d.plant, other)
             eps = d.weights.get("epsilon", math.nan)
-            gap_s = _shaped_gap(d, red_kr) if name.startswith("loop shaping") else math.nan
+            gap_s = _shaped_gap(d, other) if name.startswith("loop shaping") else math.nan
             slow_red_kr = design_metrics(d, other).slowest_root
             row = dict(eps=eps, gap_shaped=gap_s, pm=d.margins.phase_margin, gm=d.margins.gain_margin,
                        design=max(d.closed_loop_eigenvalues.real), full=m.slowest_root, full_kr=m_kr.slowest_root,
@@ -222,19 +225,19 @@ def run(speeds_kt, cache=None, *, free_wake=False, smoke=False):
                        peak=m.peak_off_axis_1s, b=b, gap=gap, blend_kr=blend_stability_interval(d, full, full_kr),
                        scale=crossover_scale(d))
             if "fw" in lins:
-                row["fw"] = _on_free_wake(d, name, full, lins["fw"])
+                row["fw"] = _on_free_wake(d, full, lins["fw"])
             if m.slowest_root < 0.0:
                 row["nonlinear"] = nonlinear_check(d, trim_result, full)
             rows.append((kt, name, row))
     return rows
 
 
-def _on_free_wake(d, name, full, full_fw) -> dict:
+def _on_free_wake(d, full, full_fw) -> dict:
     """A design on the free-wake model: the ν-gap from its design model to the reduced
     free-wake model as its feedback sees them, its metrics on the full free-wake model,
     and its stability interval along the blend from the full dynamic-inflow model
     `full` to it."""
-    red_fw = reduce(full_fw, keep="rigid_body_with_heading" if name == "LQR" else "rigid_body")
+    red_fw = reduce(full_fw, keep=list(d.plant.states))
     m = design_metrics(d, full_fw)
     return dict(gap=design_nu_gap(d, d.plant, red_fw), full=m.slowest_root, sse=m.steady_state_error, on=m.on_axis_1s,
                 off=m.off_axis_1s, peak=m.peak_off_axis_1s, red=design_metrics(d, red_fw).slowest_root,
@@ -259,8 +262,8 @@ def tables(rows):
         lines.append(f"{kt:4g} {name:<18} {r['eps']:5.3f} {fmt(r['pm']):>19} {fmtg(r['gm']):>23} {r['design']:8.4f} "
                      f"{r['full']:8.4f} {r['full_kr']:8.4f} {r['sse']:7.1e} {r['on']:6.2f} {r['off']:6.2f} "
                      f"{r['peak']:5.2f}")
-    lines += ["", "Robustness to the inflow model: nu-gap between the 8-state (LQR: 9-state) models with dynamic",
-              "inflow and with wake curvature, as each design's feedback sees them (scaled), beside its b_P,K;",
+    lines += ["", "Robustness to the inflow model: nu-gap between the design models (8 states; LQR 9, LQR rotor-state",
+              "14) with dynamic inflow and with wake curvature, as each design's feedback sees them (scaled), beside its b_P,K;",
               "loop shaping also on its shaped plant, beside eps. Stable on the K_R model if gap < b (sufficient).",
               "Slowest root on the reduced K_R model and on the full K_R model [1/s]. GenHel's UH-60A holds",
               "K_R = 1.5 only to 20 kt (0 from 40 kt, J-GenHel H60_constants.jl): above 20 kt the K_R model is a",

@@ -94,6 +94,12 @@ def test_modes_and_design_commands(tmp_path, capsys):
     assert main(["design", "lqr", "--aircraft", "uh60a", "--speed-kt", "80", "--out", str(tmp_path / "d.npz")]) == 0
     out = capsys.readouterr().out
     assert "61 states, stable" in out and "UNSTABLE" not in out
+    assert main(["design", "lqr-rsf", "--aircraft", "uh60a", "--speed-kt", "40"]) == 0
+    out = capsys.readouterr().out
+    assert "rotor-state feedback" in out and "qd2_1s" in out and "14 states" in out
+    assert "61 states, stable" in out and "UNSTABLE" not in out
+    assert main(["design", "lqr-rsf", "--aircraft", "uh60a", "--speed-kt", "40", "--full"]) == 2
+    assert "--full is for LQR only" in capsys.readouterr().err
     assert main(["modes", str(tmp_path / "missing.npz")]) == 2
     assert "no such linear model" in capsys.readouterr().err
 

@@ -9,7 +9,7 @@
                  [--azimuths N] [--free-wake [--coarse-wake] [--wake-model hybrid|relaxed|frozen]]
                  [--out model.npz|model.mat]
     helidyn modes model.npz|model.mat [--max-frequency W]
-    helidyn design lqr|hinf --aircraft NAME|PATH --speed-kt V [--full] [--out design.npz]
+    helidyn design lqr|lqr-rsf|hinf --aircraft NAME|PATH --speed-kt V [--full] [--out design.npz]
     helidyn report [--aircraft uh60a] [--speeds-kt 0,40,80,120] [--wake-speeds-kt 0,80] [--out reports/uh60a.pdf]
                  [--quiet]
     helidyn sweep --aircraft NAME|PATH --speeds-kt 0:160:10 [--altitudes-ft 0,5000]
@@ -225,9 +225,12 @@ def _parser() -> argparse.ArgumentParser:
                         epilog="example: helidyn modes uh60a_80kt.npz --max-frequency 20")
     md.add_argument("model", help="a linear model written by `helidyn linearize --out` (.npz or .mat)")
     md.add_argument("--max-frequency", type=float, default=60.0, help="list modes up to this |λ| [rad/s]")
-    ds = sub.add_parser("design", help="trim, linearize, reduce and design an LQR or H-infinity controller",
+    ds = sub.add_parser("design", help="trim, linearize, reduce and design an LQR, an LQR with rotor-state feedback "
+                                       "or an H-infinity controller",
                         epilog="example: helidyn design lqr --aircraft uh60a --speed-kt 80 --out lqr80.npz")
-    ds.add_argument("kind", choices=("lqr", "hinf"))
+    ds.add_argument("kind", choices=("lqr", "lqr-rsf", "hinf"),
+                    help="lqr: on the rigid-body model with the heading; lqr-rsf: also measuring the first flap "
+                         "mode's coning and tilt (helidyn.analysis.rotor_state_feedback); hinf: mixed sensitivity")
     for action in tr._actions:
         if action.dest not in ("help", "json"):
             ds._add_action(action)
@@ -381,12 +384,14 @@ def _design_command(args) -> str:
     import numpy as np
 
     from .analysis.reduction import reduce
+    from .analysis.rotor_state_feedback import design_rotor_state_feedback
     from .analysis.synthesis import design_hinf, design_lqr, evaluate
     from .linearize import linearize
 
     args.json = None
-    if args.kind == "hinf" and args.full:
-        raise HelidynError("--full is for LQR only; H-infinity designs use the 8-state model")
+    if args.kind != "lqr" and args.full:
+        raise HelidynError("--full is for LQR only; H-infinity designs use the 8-state model, rotor-state feedback "
+                           "the 14-state one")
     if args.out:
         check_output_path(args.out, suffixes=(".npz",), name="--out")
     model, result, _ = _trim(args)
@@ -397,6 +402,8 @@ def _design_command(args) -> str:
             if args.kind == "lqr":
                 plant = full if args.full else reduce(full, keep="rigid_body_with_heading")
                 design = design_lqr(plant)
+            elif args.kind == "lqr-rsf":
+                design = design_rotor_state_feedback(full)
             else:
                 design = design_hinf(reduce(full), method=args.method)
         except RuntimeError as exc:
@@ -421,7 +428,8 @@ def _design_command(args) -> str:
             np.savez(f, K=design.K, closed_loop_eigenvalues=design.closed_loop_eigenvalues, full_model_poles=poles,
                      feedback_states=np.array(design.feedback_states), inputs=np.array(design.inputs),
                      gamma=design.gamma)
-    title = f"{args.kind.upper()} design for {model.aircraft.name} at {args.speed_kt:g} kt"
+    title = (f"{'LQR with rotor-state feedback' if args.kind == 'lqr-rsf' else args.kind.upper()} design for "
+             f"{model.aircraft.name} at {args.speed_kt:g} kt")
     return "\n".join(_rows(title, rows)).rstrip() + "\n"
 
 

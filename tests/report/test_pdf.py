@@ -285,7 +285,7 @@ def test_loop_shaping_analysis_at_80_kt(uh60a_aircraft, uh60a_trims, uh60a_lin, 
                        kr_models=_kr_models(uh60a_aircraft, (80.0,), [uh60a_trims[80]], 0.0))
     assert ls.designs[80.0, "H∞ mixed sensitivity"].design == "not computed in this test"
     assert ls.kr_speeds == (80.0,) and np.isfinite(ls.kr_open_loop[80.0])
-    for name in ("loop shaping", "LQR"):
+    for name in ("loop shaping", "LQR", "LQR rotor-state"):
         row = ls.designs[80.0, name]
         assert 0.0 < row.b < 1.0 and 0.0 <= row.gap <= 1.0 and np.isfinite(row.slowest_kr)
         assert row.metrics.slowest_root < 0.0

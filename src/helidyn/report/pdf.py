@@ -676,7 +676,8 @@ WAKE_CURVATURE = 1.5
 GENHEL_WAKE_CURVATURE_LIMIT_KT = 20.0
 
 #: The attitude designs of the loop-shaping page, in the order shown.
-_DESIGN_NAMES = ("loop shaping", "loop shaping 2-DOF", "loop shaping MF", "H∞ mixed sensitivity", "LQR")
+_DESIGN_NAMES = ("loop shaping", "loop shaping 2-DOF", "loop shaping MF", "H∞ mixed sensitivity", "LQR",
+                 "LQR rotor-state")
 
 #: The loop-shaping form whose steps the loop-shaping page draws: explicit model
 #: following, the same feedback as the 1-DOF design (whose loops the page draws).
@@ -870,6 +871,7 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
     from ..analysis.loop_shaping import design_loop_shaping
     from ..analysis.model_set import design_for_models
     from ..analysis.reduction import reduce
+    from ..analysis.rotor_state_feedback import design_rotor_state_feedback
     from ..analysis.synthesis import design_hinf, design_lqr
 
     start = time.perf_counter()
@@ -884,15 +886,14 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
                   "loop shaping 2-DOF": lambda: design_loop_shaping(red, degrees_of_freedom=2),
                   "loop shaping MF": lambda: design_loop_shaping(red, model_following=True),
                   "H∞ mixed sensitivity": lambda: design_hinf(red, method="slycot"),
-                  "LQR": lambda: design_lqr(red9)}
+                  "LQR": lambda: design_lqr(red9),
+                  "LQR rotor-state": lambda: design_rotor_state_feedback(lin)}
         wakes = tuple((free_wake or {}).get(s, {}).items())
         others = {label: full for label, full in ((KR_LABEL, kr.get(s)),) + wakes if full is not None}
         if wakes:  # every inflow model of the speed, K_R where GenHel has it
             model_set = {"dynamic inflow": lin} | {label: full for label, full in others.items()
                                                   if label != KR_LABEL or s <= GENHEL_WAKE_CURVATURE_LIMIT_KT}
             builds[_INFLOW_SET] = lambda: design_for_models(red, model_set).design
-        reduced = {label: {"LQR": reduce(full, keep="rigid_body_with_heading"), "other": reduce(full)}
-                   for label, full in others.items()}
         for name in _DESIGN_NAMES + ((_INFLOW_SET,) if _INFLOW_SET in builds else ()):
             if name == "H∞ mixed sensitivity" and k != k_mid:
                 continue  # SLICOT's synthesis takes seconds a speed: the report's own design only
@@ -903,8 +904,9 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
                     m = design_metrics(d, lin)
                     b = generalized_margin(d)
                     on = {label: design_metrics(d, full) for label, full in others.items()}
-                    gaps = {label: design_nu_gap(d, d.plant, red_o["LQR" if name == "LQR" else "other"])
-                            for label, red_o in reduced.items()}
+                    # each other model reduced to the design model's states, as the feedback sees it
+                    gaps = {label: design_nu_gap(d, d.plant, reduce(full, keep=list(d.plant.states)))
+                            for label, full in others.items()}
                     # page 12's speeds only: about 0.4 s a design and model
                     blends = {label: blend_stability_interval(d, lin, full, points=_BLEND_POINTS)
                               for label, full in others.items()} if wakes else {}
@@ -1596,7 +1598,7 @@ def _loop_shaping_page(r: _Results, ls: _LoopShaping):
 def _designs_page(r: _Results, ls: _LoopShaping):
     """Loop shaping, H∞ mixed sensitivity and LQR at each speed: the margins table;
     b_{P,K} against the ν-gap to the wake-curvature model; the slowest closed-loop
-    root; the steps of the three designs at the design speed."""
+    root; the steps of the designs at the design speed."""
     import matplotlib.pyplot as plt
 
     fig = plt.figure(figsize=A4, layout="constrained")
@@ -1682,7 +1684,7 @@ def _designs_page(r: _Results, ls: _LoopShaping):
     a_r.set_title("slowest root on the full model (bars), with wake curvature (▼);\nthe K_R model's own, open "
                   "loop (–); scale linear within ±0.01", fontsize=8)
     a_r.legend(fontsize=7, loc="upper left", ncol=2)
-    # --- the three designs' steps at the design speed
+    # --- the designs' steps at the design speed
     s_mid = r.speeds_kt[ls.k_mid]
     for k, cmd in enumerate(("phi", "theta")):
         a = fig.add_subplot(grid[2, k])
@@ -1702,8 +1704,8 @@ def _designs_page(r: _Results, ls: _LoopShaping):
         a.grid(True, alpha=0.3)
         a.legend(fontsize=7, loc="center right")
     _suptitle(fig, f"{r.ac.name}: attitude designs per speed, loop shaping (1-DOF, 2-DOF, model following MF) "
-              "beside H∞ mixed sensitivity and LQR\n"
-              f"Loop shaping and LQR at every speed, H∞ mixed sensitivity at {r.speeds_kt[ls.k_mid]:g} kt (the "
+              "beside H∞ mixed sensitivity, LQR and LQR with rotor-state feedback (flap measured)\n"
+              f"Loop shaping and the LQRs at every speed, H∞ mixed sensitivity at {r.speeds_kt[ls.k_mid]:g} kt (the "
               f"report's design); {ls.note}; the designs and models of this page, the page before and the page "
               f"after took {ls.elapsed:.0f} s.",
               fontsize=9)
