@@ -1,5 +1,5 @@
 """Rotor-state-feedback LQR (`helidyn.analysis.rotor_state_feedback`) and the LQR's
-servo form."""
+reference-model command form."""
 
 import math
 
@@ -42,32 +42,36 @@ def test_rotor_state_feedback_tracks_and_decouples_on_the_full_model(uh60a_lin, 
     assert 0.5 < m.on_axis_1s < 1.1
 
 
-def test_servo_form_is_the_integral_form_plus_the_set_point_feedthrough(uh60a_lin):
-    red = reduce(uh60a_lin[80])
-    plain, servo = design_lqr(red), design_lqr(red, command="error")
-    np.testing.assert_array_equal(plain.K, servo.K)
-    ins = list(servo.controller.input_labels)
-    D = np.asarray(servo.controller.D)
-    for a in ("phi", "theta"):
-        # u = −K_x (x − x_r) − K_z z: the command's column is minus the attitude's
-        np.testing.assert_allclose(D[:, ins.index(f"{a}_cmd")], -D[:, ins.index(a)], rtol=0, atol=0)
-        assert not np.any(np.asarray(plain.controller.D)[:, ins.index(f"{a}_cmd")])
-    # the design's own closed loop is the controller closed around the design model
-    t = np.linspace(0, 2, 101)
+def test_reference_form_has_the_same_feedback_and_follows_the_reference_model(uh60a_lin):
+    """``command="reference"``: the same K and margins as the integral form; the
+    controller's own states are the reference model (its poles those of
+    ω_n²/(s² + 2ζω_n s + ω_n²) per axis) and the integrators; its closed loop is the
+    controller closed around the design model; the DC gain is exactly I."""
     import control
 
-    own, closed = servo.closed_loop, evaluate(servo, red)
-    for j, a in enumerate(("phi", "theta")):
-        U = np.zeros((2, t.size))
-        U[j] = 1.0
-        y_own = control.forced_response(own, T=t, U=U).outputs[list(own.output_labels).index(a)]
-        U2 = np.zeros((closed.ninputs, t.size))
-        U2[list(closed.input_labels).index(f"{a}_cmd")] = 1.0
-        y_cl = control.forced_response(closed, T=t, U=U2).outputs[list(closed.output_labels).index(a)]
-        np.testing.assert_allclose(y_own, y_cl, atol=1e-9)
-    # exact DC gain on the design model, faster than the integral form at 1 s
-    assert design_metrics(servo, red).steady_state_error < 1e-9
-    assert design_metrics(servo, red).on_axis_1s > design_metrics(plain, red).on_axis_1s
+    from helidyn.analysis.loop_shaping import CROSSOVER, REFERENCE_DAMPING
+
+    red = reduce(uh60a_lin[80])
+    plain, ref = design_lqr(red), design_lqr(red, command="reference")
+    np.testing.assert_array_equal(plain.K, ref.K)
+    np.testing.assert_array_equal(plain.margins.phase_margin, ref.margins.phase_margin)
+    Ac = np.asarray(ref.controller.A)
+    expected = [w * (-REFERENCE_DAMPING + s * 1j * math.sqrt(1 - REFERENCE_DAMPING**2))
+                for w in CROSSOVER.values() for s in (1, -1)] + [0.0, 0.0]
+    np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(Ac)), np.sort_complex(np.array(expected)),
+                               atol=1e-12)
+    assert ref.weights["reference_crossover"] == CROSSOVER
+    t = np.linspace(0, 2, 101)
+    own, closed = ref.closed_loop, evaluate(ref, red)
+    for a in ("phi", "theta"):
+        responses = []
+        for sys in (own, closed):
+            U = np.zeros((sys.ninputs, t.size))
+            U[list(sys.input_labels).index(f"{a}_cmd")] = 1.0
+            responses.append(control.forced_response(sys, T=t, U=U).outputs[list(sys.output_labels).index(a)])
+        np.testing.assert_allclose(*responses, atol=1e-9)
+        assert abs(responses[0][0]) < 1e-12  # the command passes through the reference: no jump
+    assert design_metrics(ref, red).steady_state_error < 1e-9
 
 
 def test_rotor_measurement_inverts_the_multiblade_transform(uh60a_model, uh60a_trims):
@@ -110,8 +114,15 @@ def test_rotor_state_feedback_errors(uh60a_lin):
     toy = toy_linear_model(-np.eye(8), np.ones((8, 4)), RIGID_BODY)
     with pytest.raises(AnalysisError, match="no first flap mode"):
         design_rotor_state_feedback(toy)
+    red = reduce(uh60a_lin[0])
     with pytest.raises(AnalysisError, match="command must be"):
-        design_lqr(reduce(uh60a_lin[0]), command="servo")
+        design_lqr(red, command="servo")
+    with pytest.raises(AnalysisError, match="reference_crossover"):
+        design_lqr(red, command="reference", reference_crossover={"phi": 2.0})
+    with pytest.raises(AnalysisError, match="reference_damping"):
+        design_lqr(red, command="reference", reference_damping=0.0)
+    with pytest.raises(AnalysisError, match="needs tracked states"):
+        design_lqr(red, command="reference", integral=())
 
 
 def test_rotor_measurement_names_a_bad_signal(uh60a_trims):

@@ -2,13 +2,23 @@
 
 The design model's states are fed back (a full or reduced model), with optional
 integral action on chosen states (attitude command: φ, θ; rate command: p, q, r): the
-augmented state ż = r − C_i x, u = −K [x; z] = −K_x x − K_z z. The command r enters
-either through the integrators alone (``command="integral"``: the response is as slow
-as the integral loop) or also as the set-point of the tracked states
-(``command="error"``, the servo form: u = −K_x (x − C_iᵀ r) − K_z z; Franklin, Powell &
-Emami-Naeini, *Feedback Control of Dynamic Systems*, §7.9). Both have the integrators'
-exact DC gain on any plant the loop keeps stable; the servo form adds a feedthrough
-from the command that makes the response as fast as the state-feedback loop.
+augmented state ż = r − C_i x, u = −K [x; z] = −K_x x − K_z z.
+
+The command r enters through the integrators alone (``command="integral"``: the
+response is as slow as the integral loop), or (``command="reference"``) it drives a
+decoupled second-order reference model per tracked state,
+ω_n²/(s² + 2ζω_n s + ω_n²) (`helidyn.analysis.loop_shaping.reference_model`), whose
+output y_r and rate ẏ_r are the set-points of the tracked state and of its rate (p for
+φ, q for θ, r for ψ, where the model has them), and whose output the integrators
+follow:
+
+    ẋ_r = A_r x_r + B_r r,   ż = C_r x_r − C_i x,   u = −K_x (x − S x_r) − K_z z,
+
+S placing (y_r, ẏ_r) in the states' slots: the command-generator tracking of model-
+following flight controls (Tischler et al., *Practical Methods for Aircraft and
+Rotorcraft Flight Control Design*, AIAA 2017, Ch. 3). The feedback, K and the margins
+are the same in both forms; both have the integrators' exact DC gain on any plant the
+loop keeps stable.
 """
 
 from __future__ import annotations
@@ -21,7 +31,8 @@ from .._checks import names as _names, positive as _positive
 from ..errors import AnalysisError, AnalysisTypeError
 from ..linear_system import LinearSystem
 from ..linearize import LinearModel
-from .design import Design, frequency_response, loop_margins, plant_matrices
+from .design import Design, close_loop, frequency_response, loop_margins, plant_matrices
+from .loop_shaping import CROSSOVER, REFERENCE_DAMPING, reference_model
 from .reduction import PILOT_INPUTS
 
 __all__ = ["design_lqr", "BRYSON", "LQR_CONTROL_SCALE"]
@@ -36,7 +47,8 @@ LQR_CONTROL_SCALE = 0.01
 
 
 def design_lqr(lin: LinearModel, *, Q=None, R=None, integral=("phi", "theta"), feedback=None,
-               inputs=PILOT_INPUTS, integral_scale: float = 0.05, command: str = "integral") -> Design:
+               inputs=PILOT_INPUTS, integral_scale: float = 0.05, command: str = "integral",
+               reference_crossover=None, reference_damping: float = REFERENCE_DAMPING) -> Design:
     """Linear-quadratic regulator with integral action.
 
     Parameters
@@ -57,9 +69,14 @@ def design_lqr(lin: LinearModel, *, Q=None, R=None, integral=("phi", "theta"), f
         Controls used.
     integral_scale : float
         Bryson scale of the integrals [rad s].
-    command : {"integral", "error"}
-        How the command enters (module notes): through the integrators only, or also
-        as the tracked states' set-point (the servo form).
+    command : {"integral", "reference"}
+        How the command enters (module notes): through the integrators only, or
+        through a reference model whose response the states follow.
+    reference_crossover : dict of str to float, optional
+        ``command="reference"``: the reference model's ω_n per tracked state [rad/s]
+        (default: `helidyn.analysis.loop_shaping.CROSSOVER` for φ and θ).
+    reference_damping : float
+        ``command="reference"``: its damping ratio ζ.
 
     Returns
     -------
@@ -71,8 +88,8 @@ def design_lqr(lin: LinearModel, *, Q=None, R=None, integral=("phi", "theta"), f
     AnalysisError
         If `feedback` is not every state of `lin`, a name in `integral`, `feedback`
         or `inputs` is not the model's, `integral_scale` is not a positive number, or
-        `Q` or `R` has the wrong shape or non-finite entries, or `command` is not one
-        of its choices (a `ValueError`).
+        `Q` or `R` has the wrong shape or non-finite entries, or `command` or the
+        reference model's parameters are not valid (a `ValueError`).
     AnalysisTypeError
         If `lin` is not a linear model (a `TypeError`).
     """
@@ -86,8 +103,9 @@ def design_lqr(lin: LinearModel, *, Q=None, R=None, integral=("phi", "theta"), f
     if feedback is not None:
         feedback = _names("feedback", feedback, lin.states, "state", error=AnalysisError)
     integral_scale = _positive("integral_scale", integral_scale, unit=" [rad s]", error=AnalysisError)
-    if command not in ("integral", "error"):
-        raise AnalysisError(f"command must be 'integral' or 'error'; got {command!r}")
+    if command not in ("integral", "reference"):
+        raise AnalysisError(f"command must be 'integral' or 'reference'; got {command!r}")
+    reference = _reference(integral, reference_crossover, reference_damping) if command == "reference" else None
     A, B = plant_matrices(lin, inputs)
     n, m = B.shape
     fb = list(lin.states) if feedback is None else list(feedback)
@@ -101,13 +119,59 @@ def design_lqr(lin: LinearModel, *, Q=None, R=None, integral=("phi", "theta"), f
     K = np.asarray(K)
     Acl = Aa - Ba @ K
     margins = loop_margins(lambda w: _state_feedback_loop(Aa, Ba, K, w), inputs)
-    servo = command == "error"
-    return Design(kind="lqr", controller=_controller(lin.states, integral, inputs, Ci, K, servo),
-                  closed_loop=_closed_loop(lin.states, integral, inputs, Acl, Ba, K, Ci, servo),
+    weights = {"Q": Q, "R": R, "command": command}
+    if reference is None:
+        controller = _controller(lin.states, integral, inputs, Ci, K)
+        closed_loop = _closed_loop(lin.states, integral, inputs, Acl, K)
+    else:
+        controller = _reference_controller(lin.states, integral, inputs, Ci, K, reference)
+        closed_loop = close_loop(lin, controller, inputs)
+        weights |= {"reference_crossover": reference[0], "reference_damping": reference[1]}
+    return Design(kind="lqr", controller=controller, closed_loop=closed_loop,
                   closed_loop_eigenvalues=np.linalg.eigvals(Acl),
                   margins=margins, gamma=math.nan, gamma_output_feedback=math.nan, K=K,
                   feedback_states=tuple(lin.states), tracked=integral, inputs=tuple(inputs),
-                  weights={"Q": Q, "R": R, "command": command}, plant=lin)
+                  weights=weights, plant=lin)
+
+
+#: The rate state of each attitude (the reference model's ẏ_r is its set-point).
+RATE_OF = {"phi": "p", "theta": "q", "psi": "r"}
+
+
+def _reference(integral, crossover, damping) -> tuple[dict, float]:
+    """The reference model's ω_n per tracked state [rad/s] and ζ, checked."""
+    if not integral:
+        raise AnalysisError("command='reference' needs tracked states (integral)")
+    crossover = dict(CROSSOVER if crossover is None else crossover)
+    bad = [s for s in integral if not (isinstance(crossover.get(s), (int, float)) and 0 < crossover[s] < math.inf)]
+    if bad:
+        raise AnalysisError(f"reference_crossover must give a positive frequency [rad/s] for each of {integral}; "
+                            f"missing or invalid for {bad}")
+    damping = _positive("reference_damping", damping, error=AnalysisError)
+    return {s: float(crossover[s]) for s in integral}, damping
+
+
+def _reference_controller(states, integral, inputs, Ci: np.ndarray, K: np.ndarray, reference):
+    """The controller of the reference form (module notes): inputs [r (n_i); x (n)],
+    states [x_r (2 n_i); z (n_i)], outputs u."""
+    import control
+
+    n, ni, m = len(states), len(integral), K.shape[0]
+    Kx, Kz = K[:, :n], K[:, n:]
+    crossover, damping = reference
+    Ar, Br, Cr, _ = reference_model([crossover[s] for s in integral], damping)
+    S = np.zeros((n, 2 * ni))
+    for i, s in enumerate(integral):
+        S[states.index(s), 2 * i] = 1.0
+        if RATE_OF.get(s) in states:
+            S[states.index(RATE_OF[s]), 2 * i + 1] = 1.0
+    Ac = np.block([[Ar, np.zeros((2 * ni, ni))], [Cr, np.zeros((ni, ni))]])
+    Bc = np.block([[Br, np.zeros((2 * ni, n))], [np.zeros((ni, ni)), -Ci]])
+    Cc = np.hstack([Kx @ S, -Kz])
+    Dc = np.hstack([np.zeros((m, ni)), -Kx])
+    labels = [f"ref_{s}{d}" for s in integral for d in ("", "_rate")] + [f"int_{s}" for s in integral]
+    return control.ss(Ac, Bc, Cc, Dc, inputs=[f"{s}_cmd" for s in integral] + list(states), outputs=list(inputs),
+                      states=labels)
 
 
 def _augment(A: np.ndarray, B: np.ndarray, Ci: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -141,41 +205,30 @@ def _default_weights(states, integral, m: int, Q, R, integral_scale: float) -> t
     return out[0], out[1]
 
 
-def _command_gain(K: np.ndarray, Ci: np.ndarray, servo: bool) -> np.ndarray:
-    """The feedthrough from the commands to the controls, shape (m, n_i): K_x C_iᵀ in
-    the servo form, zero otherwise."""
-    n = Ci.shape[1]
-    return K[:, :n] @ Ci.T if servo else np.zeros((K.shape[0], Ci.shape[0]))
-
-
-def _controller(states, integral, inputs, Ci: np.ndarray, K: np.ndarray, servo: bool = False):
+def _controller(states, integral, inputs, Ci: np.ndarray, K: np.ndarray):
     """The controller: inputs [r (n_i); x (n)], state z, ż = r − C_i x,
-    u = −K_x x − K_z z (+ K_x C_iᵀ r in the servo form)."""
+    u = −K_x x − K_z z."""
     import control
 
-    n, ni = len(states), len(integral)
+    n, ni, m = len(states), len(integral), K.shape[0]
     Kx, Kz = K[:, :n], K[:, n:]
     if not ni:
         return control.ss([], [], [], -Kx, inputs=list(states), outputs=list(inputs))
     cmd = [f"{s}_cmd" for s in integral]
-    return control.ss(np.zeros((ni, ni)), np.hstack([np.eye(ni), -Ci]), -Kz,
-                      np.hstack([_command_gain(K, Ci, servo), -Kx]),
+    return control.ss(np.zeros((ni, ni)), np.hstack([np.eye(ni), -Ci]), -Kz, np.hstack([np.zeros((m, ni)), -Kx]),
                       inputs=cmd + list(states), outputs=list(inputs), states=[f"int_{s}" for s in integral])
 
 
-def _closed_loop(states, integral, inputs, Acl: np.ndarray, Ba: np.ndarray, K: np.ndarray, Ci: np.ndarray,
-                 servo: bool = False):
-    """The closed loop on the design model (augmented input matrix `Ba`, shape
-    (n + n_i, m)), from the commands to its states and the controls."""
+def _closed_loop(states, integral, inputs, Acl: np.ndarray, K: np.ndarray):
+    """The closed loop on the design model, from the commands to its states and the
+    controls."""
     import control
 
     n, ni = len(states), len(integral)
-    Kr = _command_gain(K, Ci, servo)
-    Bcl = np.vstack([np.zeros((n, ni)), np.eye(ni)]) + Ba @ Kr
+    Bcl = np.vstack([np.zeros((n, ni)), np.eye(ni)])
     Ccl = np.vstack([np.hstack([np.eye(n), np.zeros((n, ni))]), -K])
-    Dcl = np.vstack([np.zeros((n, ni)), Kr])
-    return control.ss(Acl, Bcl, Ccl, Dcl, inputs=[f"{s}_cmd" for s in integral],
-                      outputs=list(states) + list(inputs), states=list(states) + [f"int_{s}" for s in integral])
+    return control.ss(Acl, Bcl, Ccl, 0, inputs=[f"{s}_cmd" for s in integral], outputs=list(states) + list(inputs),
+                      states=list(states) + [f"int_{s}" for s in integral])
 
 
 def _state_feedback_loop(A, B, K, w):

@@ -183,12 +183,10 @@ def rotor_states(lin: LinearSystem) -> tuple[str, ...]:
     Why coning besides the cyclic flap (`flap_states`), measured on the UH-60A with
     `helidyn.analysis.rotor_state_feedback`'s weights and their neighbours (rotor scale
     ×0.3 to ×3, control scale ×1 to ×2) at 0, 40, 80 and 120 kt on the full models with
-    dynamic inflow, K_R = 1.5 and the free wake: with coning every design keeps every
-    model stable and the peak off-axis response over the first second within 0.12; with
-    the cyclic flap alone they stay stable but the peak reaches 0.26. With the first lag
-    mode's cyclic coordinates in place of coning, a coning–lag mode near 30 rad/s goes
-    unstable for some of those weights (at 80 kt with the control scale doubled, +4.6
-    1/s on dynamic inflow; at every speed with the rotor scale ×0.3).
+    dynamic inflow, K_R = 1.5 and the free wake: with coning, every design keeps the
+    dynamic-inflow and free-wake models stable and the peak off-axis response over the
+    first second within 0.081; with the cyclic flap alone, one of them leaves the 80 kt
+    free-wake model unstable (+0.24 ± 3.3j 1/s) and the peak reaches 0.11.
 
     Raises
     ------

@@ -16,9 +16,10 @@ loops' bandwidth; one that sees the flap acts on it where it arises. Measured on
 UH-60A (full 61-state models with dynamic inflow, with K_R = 1.5 and the thesis's free
 wake, at 0, 40, 80 and 120 kt; `studies/loop_shaping_uh60a.py`): the loop-shaping
 designs' off-axis response at 1 s reaches 0.13–0.25 of the on-axis one on the free-wake
-models; this design's stays within 0.076, and its peak over the first second within
-0.076, on all three inflow models at all four speeds, with 0.64–0.88 of the command
-reached at 1 s, an overshoot of at most 8 % and the steady-state error zero.
+models; this design's stays within 0.048, and its peak over the first second within
+0.066, on all three inflow models at all four speeds, with 0.58–0.73 of the command
+reached at 1 s, an overshoot of at most 8 %, the error at 10 s within 0.007 and the
+steady-state error zero.
 
 The design (`design_rotor_state_feedback`), one rule at every speed:
 
@@ -26,21 +27,28 @@ The design (`design_rotor_state_feedback`), one rule at every speed:
    `rotor_states` (``reduce(lin, keep="rigid_body_with_rotor")``, 14 states on the
    UH-60A): the inflow, the lag and the higher blade modes quasi-steady.
 2. *Weights*, Bryson's rule (`ROTOR_STATE_BRYSON`): φ and θ 0.015 rad (about 0.9°, the
-   size of the attitude commands the off-axis goal is asked for), their integrals 0.1
-   rad s (lighter integrals overshoot: 0.02 rad s gives 0.8–0.98 of the command at 1 s
-   but 25–34 % overshoot), p and q 0.05 rad/s, r 0.1 rad/s, u, v, w 1 m/s, each rotor coordinate and rate
+   size of the attitude commands the off-axis goal is asked for), their integrals 0.003
+   rad s, p and q 0.05 rad/s, r 0.1 rad/s, u, v, w 1 m/s, each rotor coordinate and rate
    `ROTOR_SCALE` modal units, the controls `LQR_CONTROL_SCALE` = 0.01 rad.
-3. *Servo form* (`design_lqr` with ``command="error"``): the gain acts on the error from
-   the commanded attitudes, and the integrators make the DC gain exactly I.
+3. *Command through a reference model* (`design_lqr` with ``command="reference"``): the
+   loop-shaping designs' decoupled reference, second order per axis at ω_n 2.5 rad/s in
+   roll and 2.0 rad/s in pitch with ζ = 0.8 (`helidyn.analysis.loop_shaping.CROSSOVER`,
+   `REFERENCE_DAMPING`), gives the attitude and rate set-points, and the integrators
+   follow its output, so that the DC gain is exactly I. With the command on the
+   integrators alone, or as a step set-point, the tight integrals that hold the attitude
+   against the speed change overshoot (25–34 % with integrals of 0.02 rad s and a step
+   set-point); with light ones the attitude sags while the speed changes (0.2–0.6 of the
+   command lost at 10 s with 0.1 rad s).
 
-How much the rule matters (measured on the models above): every combination of the rotor
-scale ×0.3 to ×3 and the control scale ×1 to ×2 keeps all three inflow models stable at all
-four speeds, with the peak off-axis response at most 0.12 and the overshoot at most 11 %.
-The rotor coordinates must be weighted: with no weight on them the K_R models are not
-stabilised in hover, at 80 and at 120 kt (+1.6, +8.5, +3.0 1/s), nor the hover free wake
-(+0.44 1/s). With the default LQR scales of `design_lqr` (φ, θ 0.05 rad, p, q 0.1 rad/s,
-integrals 0.05 rad s) the response at 1 s is 0.54–0.82 of the command and the off-axis
-ratio up to 0.19.
+How much the rule matters (measured on the models above): with the rotor scale ×0.3 to
+×3 and the control scale ×1 to ×2, the dynamic-inflow and free-wake models stay stable
+at all four speeds, and so do the K_R models but one (80 kt with the rotor scale ×3,
++0.36 1/s; that K_R model is itself unstable, +10.7 1/s); the peak off-axis response
+stays within 0.081, the overshoot within 15 % and the error at 10 s within 0.013. The
+rotor coordinates must be weighted: with no weight on them every hover model and the
+K_R models at 40, 80 and 120 kt are unstable. With the default LQR scales of
+`design_lqr` (φ, θ 0.05 rad, p, q 0.1 rad/s, integrals 0.05 rad s) the response at 1 s
+is 0.25–0.46 of the command and the off-axis ratio 0.25–0.62.
 """
 
 from __future__ import annotations
@@ -62,7 +70,7 @@ ROTOR_SCALE = 3.2
 
 #: Bryson scales of the rigid-body states and the attitude integrals (module notes,
 #: step 2): [m/s], [rad/s], [rad], and "integral" [rad s].
-ROTOR_STATE_BRYSON = BRYSON | {"p": 0.05, "q": 0.05, "phi": 0.015, "theta": 0.015, "integral": 0.1}
+ROTOR_STATE_BRYSON = BRYSON | {"p": 0.05, "q": 0.05, "phi": 0.015, "theta": 0.015, "integral": 0.003}
 
 
 def design_rotor_state_feedback(lin: LinearSystem, *, inputs=PILOT_INPUTS, tracked=("phi", "theta"),
@@ -87,7 +95,8 @@ def design_rotor_state_feedback(lin: LinearSystem, *, inputs=PILOT_INPUTS, track
     Design
         ``kind="lqr"``, the controller's measured signals the design model's states
         (the rotor ones in multiblade coordinates); ``weights`` holds "Q", "R",
-        "command" ("error"), "rule" and "rotor_scale".
+        "command" ("reference"), "reference_crossover", "reference_damping", "rule"
+        and "rotor_scale".
 
     Raises
     ------
@@ -112,7 +121,7 @@ def design_rotor_state_feedback(lin: LinearSystem, *, inputs=PILOT_INPUTS, track
     scales = [ROTOR_STATE_BRYSON.get(s, rotor_scale) for s in keep]
     Q = np.diag([1.0 / x**2 for x in scales] + [1.0 / ROTOR_STATE_BRYSON["integral"] ** 2] * len(tracked))
     R = np.eye(len(tuple(inputs))) / LQR_CONTROL_SCALE**2
-    design = design_lqr(lin, Q=Q, R=R, integral=tracked, inputs=inputs, command="error")
+    design = design_lqr(lin, Q=Q, R=R, integral=tracked, inputs=inputs, command="reference")
     design.weights.update(rule="Bryson's rule, rotor-state feedback (helidyn.analysis.rotor_state_feedback)",
                           rotor_scale=float(rotor_scale))
     return design
