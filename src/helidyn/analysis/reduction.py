@@ -186,7 +186,10 @@ def rotor_states(lin: LinearSystem) -> tuple[str, ...]:
     dynamic inflow, K_R = 1.5 and the free wake: with coning, every design keeps the
     dynamic-inflow and free-wake models stable and the peak off-axis response over the
     first second within 0.081; with the cyclic flap alone, one of them leaves the 80 kt
-    free-wake model unstable (+0.24 ± 3.3j 1/s) and the peak reaches 0.11.
+    free-wake model unstable (+0.24 ± 3.3j 1/s) and the peak reaches 0.11. With the
+    first lag mode's cyclic coordinates in place of coning, a coning–lag mode near 30
+    rad/s goes unstable on every model for some of those weights (at 80 kt with the
+    control scale doubled, +5.9 1/s on dynamic inflow).
 
     Raises
     ------
