@@ -154,3 +154,48 @@ def test_scheduled_loop_shaping_holds_the_nonlinear_trim_at_a_design_speed(loop_
     assert res.peak_speed_error < 0.05
     for name in ("phi", "theta"):
         assert np.degrees(res.peak_error(name)) < 0.1, name
+
+
+@pytest.fixture(scope="module")
+def rotor_state_schedule(uh60a_model):
+    """The rotor-state-feedback LQR (`design_rotor_state_feedback`) at 0, 20 and 40 kt."""
+    from helidyn.analysis.rotor_state_feedback import design_rotor_state_feedback
+
+    return schedule_designs(uh60a_model, np.array([0.0, 20.0, 40.0]) * KNOT, keep="rigid_body_with_rotor",
+                            design=design_rotor_state_feedback)
+
+
+def test_scheduled_rotor_state_feedback_interpolates_its_controllers_and_the_periodic_trim(rotor_state_schedule):
+    """The reference-form LQR is scheduled by its controller's matrices (the reference
+    model's states mean the same at every speed); the rotor coordinates' trim is each
+    trim's periodic state, exact at ψ = 0 against the multiblade transform."""
+    from helidyn.analysis.rotor_measurement import RotorMeasurement, trim_at
+
+    sched = rotor_state_schedule
+    assert sched.rotor_states == ("q2_0", "q2_1c", "q2_1s", "qd2_0", "qd2_1c", "qd2_1s")
+    assert sched.trim_series.shape[:1] == (3,)
+    measurement = RotorMeasurement(sched.model, sched.rotor_states)
+    for i, V in enumerate(sched.speeds):
+        c = sched.design_at(V, sched.designs[i].plant).controller
+        assert np.array_equal(np.asarray(c.D), np.asarray(sched.designs[i].controller.D))
+        y0 = state_at(sched.trims[i], 0.0)[0]
+        np.testing.assert_allclose(trim_at(sched.trim_series[i], 0.0), y0, atol=1e-12 * np.abs(y0).max())
+        j = [sched.feedback_states.index(s) for s in sched.rotor_states]
+        np.testing.assert_allclose(sched.trim_states[i, j], measurement.coordinates(y0, 0.0), rtol=1e-12)
+
+
+def test_scheduled_rotor_state_feedback_is_stable_frozen_and_holds_the_nonlinear_trim(rotor_state_schedule):
+    """Frozen-parameter stability at 10 and 30 kt with the speed loop; 1 s at 20 kt on
+    the nonlinear model, the blades' coordinates fed back about the periodic trim:
+    airspeed within 0.05 m/s, attitudes within 0.1 deg (measured 1.5e-5 m/s and 3e-4
+    deg; a trim taken at one azimuth only would feed its N/rev flapping back as an
+    error)."""
+    sched = rotor_state_schedule
+    check = frozen_check(sched, np.array([10.0, 30.0]) * KNOT, speed_bandwidth=SPEED_BANDWIDTH)
+    assert check.stable, check.max_real
+    V = float(sched.speeds[1])
+    res = simulate_schedule(sched, SpeedProfile(start=V, target=V, acceleration=1.0, hold=1.0))
+    assert res.names == ("u", "w", "q", "theta", "v", "p", "phi", "r")
+    assert res.peak_speed_error < 0.05
+    for name in ("phi", "theta"):
+        assert np.degrees(res.peak_error(name)) < 0.1, name

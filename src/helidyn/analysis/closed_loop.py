@@ -177,53 +177,21 @@ def _closed_loop_rhs(design: Design, trim_result, r: np.ndarray):
 
 
 def _rotor_measurement(trim_result, names):
-    """A function (y, ψ) ↦ the multiblade coordinates `names` (e.g. "q2_1c", "qd2_0") of
-    the rotating-frame state y at azimuth ψ [rad], less those of the trim at the same ψ:
-    the perturbations the linear model's rotor states are, shape (len(names),).
-
-    q_NR = T(ψ)⁻¹ q_R and q̇_NR = T(ψ)⁻¹ (q̇_R − Ω T′(ψ) q_NR) (`helidyn.mbc`), applied to
-    y − y*(ψ). The periodic trim y*(ψ) is a Fourier series of the trim's harmonics, taken
-    exactly from its values at 4H + 8 azimuths (H the trim's harmonics).
+    """A function (y, ψ) ↦ the multiblade coordinates `names` of the perturbation
+    y − y*(ψ) of the rotating-frame state y from the periodic trim at azimuth ψ [rad],
+    shape (len(names),): the linear model's rotor states
+    (`helidyn.analysis.rotor_measurement`).
 
     Raises
     ------
     AnalysisError
         If a name is not a multiblade coordinate of the model's blade modes.
     """
-    from .. import mbc
-    from ..trim import _states
+    from .rotor_measurement import RotorMeasurement, trim_at, trim_series
 
-    model = trim_result.model
-    L = model.layout
-    labels = mbc.harmonic_labels(L.n_blades)
-    picks = []
-    for name in names:
-        head, _, harmonic = name.partition("_")
-        velocity = head.startswith("qd")
-        digits = head[2:] if velocity else head[1:]
-        if not (head[:1] == "q" and digits.isdigit() and 1 <= int(digits) <= L.n_modes and harmonic in labels):
-            raise AnalysisError(f"the design measures {name!r}, which is neither a state of the nonlinear model nor "
-                                f"a multiblade coordinate of its {L.n_modes} blade modes")
-        picks.append((int(digits) - 1, labels.index(harmonic), velocity))
-    modes = sorted({mode for mode, _, _ in picks})
-    n = 4 * trim_result.harmonics + 8
-    samples = _states(model, trim_result.condition, trim_result.x, trim_result.harmonics,
-                      2 * np.pi * np.arange(n) / n)[0]
-    coefficients = np.fft.rfft(samples, axis=0) / n  # (n//2 + 1, n_states)
-    harmonic_numbers = np.arange(coefficients.shape[0])
-    fold = np.where((harmonic_numbers == 0) | (2 * harmonic_numbers == n), 1.0, 2.0)
-    omega = model.omega
-
-    def measure(y, psi):
-        dy = y - np.real((fold * np.exp(1j * harmonic_numbers * psi)) @ coefficients)
-        T0, T1 = mbc.mbc_matrix(L.n_blades, psi), mbc.mbc_matrix(L.n_blades, psi, 1)
-        q_nr, qd_nr = {}, {}
-        for mode in modes:
-            q_nr[mode] = np.linalg.solve(T0, dy[L.displacements[mode]])
-            qd_nr[mode] = np.linalg.solve(T0, dy[L.velocities[mode]] - omega * T1 @ q_nr[mode])
-        return np.array([(qd_nr if velocity else q_nr)[mode][h] for mode, h, velocity in picks])
-
-    return measure
+    measurement = RotorMeasurement(trim_result.model, names)
+    coefficients = trim_series(trim_result)
+    return lambda y, psi: measurement.coordinates(y - trim_at(coefficients, psi), psi)
 
 
 def _moving_average(x: np.ndarray, window: int) -> np.ndarray:

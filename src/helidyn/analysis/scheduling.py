@@ -93,6 +93,10 @@ class ScheduledDesign:
         x* of the fed-back states at each speed (ψ = 0).
     trim_controls : ndarray, shape (n_s, m)
         u* of the driven controls at each speed [rad].
+    trim_series : ndarray, shape (n_s, n_k, n_states)
+        With rotor-state feedback: each trim's rotating-frame state as a Fourier series
+        in ψ (`helidyn.analysis.rotor_measurement.trim_series`), from which the
+        measured rotor coordinates' trim x*(V, ψ) is taken; shape (0,) without.
     """
 
     speeds: np.ndarray
@@ -102,6 +106,7 @@ class ScheduledDesign:
     trim_states: np.ndarray
     trim_controls: np.ndarray
     controllers: tuple = ()
+    trim_series: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros(0), repr=False)
 
     @property
     def feedback_states(self) -> tuple[str, ...]:
@@ -118,6 +123,13 @@ class ScheduledDesign:
     @property
     def model(self):
         return self.trims[0].model
+
+    @property
+    def rotor_states(self) -> tuple[str, ...]:
+        """The fed-back states that are rotor multiblade coordinates (rotor-state
+        feedback), not states of the nonlinear model."""
+        names = self.model.layout.names
+        return tuple(s for s in self.feedback_states if s not in names)
 
     def gain(self, speed: float) -> np.ndarray:
         """K(V), shape (m, n + n_i), linear in V between the design speeds and held
@@ -138,7 +150,7 @@ class ScheduledDesign:
         import control
 
         template = self.designs[0]
-        if template.kind == "lqr":
+        if template.kind == "lqr" and template.weights.get("command", "integral") == "integral":
             return _design_with_gain(template, self.gain(speed), plant)
         c = template.controller
         return dataclasses.replace(template, controller=control.ss(*self.controller_matrices(speed),
@@ -212,6 +224,7 @@ def schedule_designs(model, speeds, *, design=None, keep: str = "rigid_body_with
     from ..trim import FlightCondition, state_at, trim
     from .lqr import design_lqr
     from .reduction import reduce
+    from .rotor_measurement import trim_series
 
     if not isinstance(model, Model):
         raise AnalysisTypeError(f"model must be a helidyn Model; got {type(model).__name__}")
@@ -236,12 +249,25 @@ def schedule_designs(model, speeds, *, design=None, keep: str = "rigid_body_with
         y, u = state_at(tr, 0.0)
         designs.append(d)
         trims.append(tr)
-        x_trim.append(y[[L.index(s) for s in d.feedback_states]])
+        x_trim.append(_trim_states(model, d.feedback_states, y))
         u_trim.append(u[[list(L.inputs).index(s) for s in d.inputs]])
     controllers = tuple(np.array([np.asarray(getattr(d.controller, x), float) for d in designs]) for x in "ABCD")
+    rotor = any(s not in L.names for s in designs[0].feedback_states)
+    series = np.array([trim_series(tr) for tr in trims]) if rotor else np.zeros(0)
     return ScheduledDesign(speeds=speeds, designs=tuple(designs), trims=tuple(trims),
                            gains=np.array([d.K for d in designs]), trim_states=np.array(x_trim),
-                           trim_controls=np.array(u_trim), controllers=controllers)
+                           trim_controls=np.array(u_trim), controllers=controllers, trim_series=series)
+
+
+def _trim_states(model, names, y: np.ndarray) -> np.ndarray:
+    """The trim's value of each fed-back state at ψ = 0: a state of the model, or a
+    rotor multiblade coordinate (rotor-state feedback)."""
+    from .rotor_measurement import RotorMeasurement
+
+    L = model.layout
+    rotor = [s for s in names if s not in L.names]
+    coordinates = dict(zip(rotor, RotorMeasurement(model, rotor).coordinates(y, 0.0))) if rotor else {}
+    return np.array([coordinates[s] if s in coordinates else y[L.index(s)] for s in names])
 
 
 def _check_speeds(speeds, *, schedule: bool) -> np.ndarray:
@@ -434,7 +460,8 @@ class ScheduledResponse:
     airspeed : ndarray, shape (n_t,)
         |V| of the airframe [m/s].
     states : ndarray, shape (n_t, n)
-        The fed-back states (`names`), averaged over one blade passage.
+        The fed-back states of the nonlinear model (`names`; rotor coordinates of a
+        rotor-state feedback left out), averaged over one blade passage.
     scheduled_states : ndarray, shape (n_t, n)
         x*(V) of the same states at the measured airspeed V (the trim the controller
         regulates about; the pitch command of the speed loop comes on top).
@@ -507,6 +534,7 @@ def simulate_schedule(scheduled: ScheduledDesign, profile: SpeedProfile, *, fixe
     from ..simulate import _rk4
     from ..trim import state_at
     from .closed_loop import _moving_average
+    from .rotor_measurement import RotorMeasurement, trim_at
 
     if not isinstance(scheduled, ScheduledDesign):
         raise AnalysisTypeError(f"scheduled must be a ScheduledDesign; got {type(scheduled).__name__}")
@@ -524,8 +552,12 @@ def simulate_schedule(scheduled: ScheduledDesign, profile: SpeedProfile, *, fixe
                             f"track {scheduled.tracked} and feed back {scheduled.feedback_states}")
     model = scheduled.model
     L = model.layout
-    im = [L.index(s) for s in scheduled.feedback_states]
-    it = [scheduled.feedback_states.index(s) for s in scheduled.tracked]
+    rotor = scheduled.rotor_states
+    body = [s for s in scheduled.feedback_states if s not in rotor]
+    im = [L.index(s) for s in body]
+    jb = [scheduled.feedback_states.index(s) for s in body]
+    jr = [scheduled.feedback_states.index(s) for s in rotor]
+    measurement = RotorMeasurement(model, rotor) if rotor else None
     ic = [list(L.inputs).index(s) for s in scheduled.inputs]
     iv = [L.index("u"), L.index("v"), L.index("w")]
     iu, ju = L.index("u"), scheduled.feedback_states.index("u")
@@ -537,13 +569,21 @@ def simulate_schedule(scheduled: ScheduledDesign, profile: SpeedProfile, *, fixe
     speeds, u_star = scheduled.speeds, scheduled.trim_states[:, ju]
     held = scheduled.controller_matrices(fixed_speed) if fixed_speed is not None else None
 
+    n_r = len(scheduled.tracked)
+
     def law(t, y, z):
         V = float(np.linalg.norm(y[iv]))
         Ac, Bc, Cc, Dc = held or scheduled.controller_matrices(V)
         xs, us = scheduled.trim_point(V)
-        r = np.zeros(len(it))
+        r = np.zeros(n_r)
         r[pitch] = k_v * (y[iu] - float(_interpolate(speeds, u_star, profile(t))))
-        w = np.concatenate([r, y[im] - xs])
+        w = np.empty(n_r + len(scheduled.feedback_states))
+        w[:n_r] = r
+        w[[n_r + j for j in jb]] = y[im] - xs[jb]
+        if rotor:  # the perturbation from the trim at V and at this azimuth
+            psi = model.omega * t
+            y_star = trim_at(_interpolate(speeds, scheduled.trim_series, V), psi)
+            w[[n_r + j for j in jr]] = measurement.coordinates(y - y_star, psi)
         u = u_base.copy()
         u[ic] = us + Cc @ z + Dc @ w
         return u, Ac @ z + Bc @ w, xs
@@ -569,6 +609,7 @@ def simulate_schedule(scheduled: ScheduledDesign, profile: SpeedProfile, *, fixe
     window = max(1, int(round(steps_per_rev / L.n_blades)))
     return ScheduledResponse(t=t, reference=np.array([profile(tk) for tk in t]),
                              airspeed=_moving_average(np.linalg.norm(Y[:, iv], axis=1)[:, None], window)[:, 0],
-                             states=_moving_average(Y[:, im], window), scheduled_states=np.array([w[2] for w in laws]),
+                             states=_moving_average(Y[:, im], window),
+                             scheduled_states=np.array([w[2][jb] for w in laws]),
                              controls=_moving_average(np.array([w[0][ic] for w in laws]), window),
-                             names=scheduled.feedback_states, inputs=scheduled.inputs)
+                             names=tuple(body), inputs=scheduled.inputs)

@@ -1,0 +1,105 @@
+"""Rotor states measured on the nonlinear model: the blades' multiblade coordinates.
+
+A design with rotor-state feedback (`helidyn.analysis.rotor_state_feedback`) measures
+fixed-frame rotor coordinates ("q2_1c", "qd2_0", ...), the states of the linear model.
+The nonlinear model carries each blade's modal displacement and velocity in the rotating
+frame; at azimuth ψ (of blade 1) the fixed-frame coordinates are (`helidyn.mbc`)
+
+    q_NR = T(ψ)⁻¹ q_R,   q̇_NR = T(ψ)⁻¹ (q̇_R − Ω T′(ψ) q_NR),
+
+and the linear model's rotor states are those of the perturbation y − y*(ψ) from the
+periodic trim y*(ψ). The trim is a Fourier series of its harmonics, so y*(ψ) is taken
+exactly from its values at 4H + 8 azimuths (H the trim's harmonics) by the discrete
+Fourier transform (`trim_series`, `trim_at`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import AnalysisError
+
+__all__ = ["RotorMeasurement", "is_rotor_coordinate", "trim_series", "trim_at"]
+
+
+def is_rotor_coordinate(model, name: str) -> bool:
+    """Whether `name` is a multiblade coordinate of one of `model`'s blade modes
+    ("q<k>_<harmonic>" or "qd<k>_<harmonic>", harmonic from `helidyn.mbc.harmonic_labels`)."""
+    return _parse(model, name) is not None
+
+
+def _parse(model, name: str):
+    """(mode index from 0, harmonic index, velocity?) of a multiblade coordinate, or None."""
+    from .. import mbc
+
+    L = model.layout
+    head, _, harmonic = str(name).partition("_")
+    velocity = head.startswith("qd")
+    digits = head[2:] if velocity else head[1:]
+    labels = mbc.harmonic_labels(L.n_blades)
+    if not (head[:1] == "q" and digits.isdigit() and 1 <= int(digits) <= L.n_modes and harmonic in labels):
+        return None
+    return int(digits) - 1, labels.index(harmonic), velocity
+
+
+class RotorMeasurement:
+    """The multiblade coordinates `names` of a rotating-frame state.
+
+    Parameters
+    ----------
+    model : Model
+    names : sequence of str
+        Multiblade coordinates of the model's blade modes, e.g. ("q2_1c", "qd2_0").
+
+    Raises
+    ------
+    AnalysisError
+        If a name is not such a coordinate.
+    """
+
+    def __init__(self, model, names):
+        picks = []
+        for name in names:
+            pick = _parse(model, name)
+            if pick is None:
+                raise AnalysisError(f"the design measures {name!r}, which is neither a state of the nonlinear model "
+                                    f"nor a multiblade coordinate of its {model.layout.n_modes} blade modes")
+            picks.append(pick)
+        self.names = tuple(names)
+        self._picks = picks
+        self._modes = sorted({mode for mode, _, _ in picks})
+        self._layout = model.layout
+        self._omega = model.omega
+
+    def coordinates(self, y: np.ndarray, psi: float) -> np.ndarray:
+        """The coordinates of the rotating-frame state `y` (shape (n_states,)) at azimuth
+        `psi` [rad], shape (len(names),)."""
+        from .. import mbc
+
+        L = self._layout
+        T0, T1 = mbc.mbc_matrix(L.n_blades, psi), mbc.mbc_matrix(L.n_blades, psi, 1)
+        q_nr, qd_nr = {}, {}
+        for mode in self._modes:
+            q_nr[mode] = np.linalg.solve(T0, y[L.displacements[mode]])
+            qd_nr[mode] = np.linalg.solve(T0, y[L.velocities[mode]] - self._omega * T1 @ q_nr[mode])
+        return np.array([(qd_nr if velocity else q_nr)[mode][h] for mode, h, velocity in self._picks])
+
+
+def trim_series(trim_result) -> np.ndarray:
+    """The trim's rotating-frame state as a Fourier series in ψ: coefficients c_k,
+    shape (n_k, n_states), complex, with y*(ψ) = Re Σ_k c_k e^{ikψ} (`trim_at`)."""
+    from ..trim import _states
+
+    n = 4 * trim_result.harmonics + 8
+    samples = _states(trim_result.model, trim_result.condition, trim_result.x, trim_result.harmonics,
+                      2 * np.pi * np.arange(n) / n)[0]
+    coefficients = np.fft.rfft(samples, axis=0) / n
+    k = np.arange(coefficients.shape[0])
+    coefficients[(k > 0) & (2 * k != n)] *= 2.0  # the negative frequencies folded onto the positive
+    return coefficients
+
+
+def trim_at(coefficients: np.ndarray, psi: float) -> np.ndarray:
+    """y*(ψ) from `trim_series`' coefficients (shape (n_k, n_states)) at `psi` [rad],
+    shape (n_states,)."""
+    return np.real(np.exp(1j * np.arange(coefficients.shape[0]) * psi) @ coefficients)
