@@ -6,7 +6,9 @@ gains and trim interpolated on airspeed (`helidyn.analysis.scheduling`), and bes
 the model-following H∞ loop-shaping design (`design_loop_shaping(...,
 model_following=True)` on the 8-state model, its feedforward without the speed state,
 `SCHEDULED_FEEDFORWARD_STATES`) scheduled on the same grid, its controller's matrices
-interpolated. Two checks:
+interpolated, and the LQR with rotor-state feedback (`design_rotor_state_feedback`: the
+first flap mode's coning and tilt measured, on the 14-state model) scheduled the same
+way, its rotor coordinates measured about the trim at each azimuth. Two checks:
 
 - frozen-parameter stability every 10 kt on the full 61-state linear model, with the
   speed loop the manoeuvre flies (θ_cmd = (0.2 rad/s / g) δu): the scheduled gains,
@@ -33,6 +35,7 @@ import numpy as np
 
 from helidyn import Model, load_aircraft
 from helidyn.analysis.loop_shaping import SCHEDULED_FEEDFORWARD_STATES, design_loop_shaping
+from helidyn.analysis.rotor_state_feedback import design_rotor_state_feedback
 from helidyn.analysis.scheduling import (SPEED_BANDWIDTH, SpeedProfile, frozen_check, schedule_designs,
                                          simulate_schedule)
 from helidyn.report.pdf import A4, text_page, write_pdf
@@ -54,6 +57,8 @@ def run(smoke: bool) -> dict:
     sched_mf = schedule_designs(model, np.array(design_kt, float) * KNOT, keep="rigid_body", progress=True,
                                 design=lambda red: design_loop_shaping(
                                     red, model_following=True, feedforward_states=SCHEDULED_FEEDFORWARD_STATES))
+    sched_rsf = schedule_designs(model, np.array(design_kt, float) * KNOT, keep="rigid_body_with_rotor",
+                                 progress=True, design=design_rotor_state_feedback)
     w = SPEED_BANDWIDTH
     checks = {f"scheduled ({_grid_label(design_kt)}), with the speed loop": frozen_check(
                   sched, check_kt * KNOT, speed_bandwidth=w),
@@ -63,12 +68,15 @@ def run(smoke: bool) -> dict:
               f"{held_kt} kt gains held, with the speed loop": frozen_check(
                   sched, check_kt * KNOT, fixed_speed=held_kt * KNOT, speed_bandwidth=w),
               "loop shaping MF scheduled, with the speed loop": frozen_check(sched_mf, check_kt * KNOT,
+                                                                              speed_bandwidth=w),
+              "LQR rotor-state scheduled, with the speed loop": frozen_check(sched_rsf, check_kt * KNOT,
                                                                               speed_bandwidth=w)}
     target = (40.0 if smoke else 100.0) * KNOT
     profile = SpeedProfile(start=0.0, target=target, acceleration=2.0 if smoke else 1.0, hold=2.0 if smoke else 10.0)
     flights = {"scheduled": simulate_schedule(sched, profile),
                "hover gains held": simulate_schedule(sched, profile, fixed_speed=0.0),
-               "loop shaping MF": simulate_schedule(sched_mf, profile)}
+               "loop shaping MF": simulate_schedule(sched_mf, profile),
+               "LQR rotor-state": simulate_schedule(sched_rsf, profile)}
     return {"schedule": sched, "check_kt": check_kt, "checks": checks, "profile": profile, "flights": flights}
 
 
@@ -113,7 +121,7 @@ def _stability_page(res: dict):
     import matplotlib.pyplot as plt
 
     fig, (ax, ax2) = plt.subplots(2, 1, figsize=A4, layout="constrained", height_ratios=(2, 1))
-    for (name, c), style in zip(res["checks"].items(), ("-o", "--s", ":^", "-.v", "-D")):
+    for (name, c), style in zip(res["checks"].items(), ("-o", "--s", ":^", "-.v", "-D", "-x")):
         ax.plot(res["check_kt"], c.max_real, style, label=name, ms=4)
     ax.axhline(0.0, color="k", lw=0.8)
     ax.set(xlabel="airspeed [kt]", ylabel="largest closed-loop real part [1/s]",
@@ -149,7 +157,7 @@ def _flight_page(res: dict):
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(4, 1, figsize=A4, layout="constrained", sharex=True)
-    styles = {"scheduled": "-", "hover gains held": "--", "loop shaping MF": "-."}
+    styles = {"scheduled": "-", "hover gains held": "--", "loop shaping MF": "-.", "LQR rotor-state": ":"}
     first = next(iter(res["flights"].values()))
     axes[0].plot(first.t, first.reference / KNOT, "k:", label="V_ref")
     for name, r in res["flights"].items():
@@ -174,7 +182,7 @@ def _flight_page(res: dict):
     p = res["profile"]
     fig.suptitle(f"Nonlinear UH-60A, hover to {p.target / KNOT:.0f} kt and back ({p.acceleration:g} m/s²)\n"
                  "scheduled LQR (solid), the hover LQR gains held (dashed),\nscheduled loop shaping with model "
-                 "following (dash-dot)", fontsize=11)
+                 "following (dash-dot), scheduled LQR with rotor-state feedback (dotted)", fontsize=11)
     return fig
 
 

@@ -44,6 +44,9 @@ BRYSON = {"u": 1.0, "v": 1.0, "w": 1.0, "p": 0.1, "q": 0.1, "r": 0.1, "phi": 0.0
 #: low at the rotor frequencies the reduced model does not have (on the UH-60A, 0.05 rad
 #: destabilises the regressing lag mode of the full model in hover, 4.8 ± 37.6j 1/s).
 LQR_CONTROL_SCALE = 0.01
+#: The rate state of each attitude (``command="reference"``: the reference model's ẏ_r
+#: is its set-point).
+RATE_OF = {"phi": "p", "theta": "q", "psi": "r"}
 
 
 def design_lqr(lin: LinearModel, *, Q=None, R=None, integral=("phi", "theta"), feedback=None,
@@ -134,16 +137,13 @@ def design_lqr(lin: LinearModel, *, Q=None, R=None, integral=("phi", "theta"), f
                   weights=weights, plant=lin)
 
 
-#: The rate state of each attitude (the reference model's ẏ_r is its set-point).
-RATE_OF = {"phi": "p", "theta": "q", "psi": "r"}
-
-
 def _reference(integral, crossover, damping) -> tuple[dict, float]:
     """The reference model's ω_n per tracked state [rad/s] and ζ, checked."""
     if not integral:
         raise AnalysisError("command='reference' needs tracked states (integral)")
     crossover = dict(CROSSOVER if crossover is None else crossover)
-    bad = [s for s in integral if not (isinstance(crossover.get(s), (int, float)) and 0 < crossover[s] < math.inf)]
+    bad = [s for s in integral if isinstance(crossover.get(s), bool)
+           or not (isinstance(crossover.get(s), (int, float)) and 0 < crossover[s] < math.inf)]
     if bad:
         raise AnalysisError(f"reference_crossover must give a positive frequency [rad/s] for each of {integral}; "
                             f"missing or invalid for {bad}")
