@@ -112,8 +112,8 @@ def tables(res: dict) -> list[str]:
         lines.append(f"{name:<20}{r.peak_speed_error / KNOT:15.2f}{r.final_speed_error / KNOT:16.2f}"
                      f"{np.degrees(r.peak_error('theta')):19.2f}{np.degrees(r.peak_error('phi')):17.2f}{psi}")
     lines += ["", "theta - theta* includes the speed loop's pitch command (0.2 rad/s / g per m/s of speed error).",
-              "The loop-shaping schedule (model following, 8-state design model) holds no heading: psi is not fed",
-              "back (the yaw-rate damper only)."]
+              "The loop-shaping schedule (model following, 8-state design model) and the rotor-state one (14 states)",
+              "hold no heading: psi is not fed back (a yaw-rate damper only)."]
     return lines
 
 
