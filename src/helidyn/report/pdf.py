@@ -1774,7 +1774,8 @@ def _inflow_models_page(r: _Results, ls: _LoopShaping, speeds):
         axs[0, c].legend(handles=[Patch(color=colour, label=label) for label, colour in _INFLOW_MODELS], fontsize=7,
                          loc="upper left", ncol=4, columnspacing=0.8, handlelength=1.2)
     _suptitle(fig, f"{r.ac.name}: the attitude designs on every inflow model\n"
-              "Each design, made on the 8-state dynamic-inflow model, closed around the full model with dynamic "
+              "Each design, made on a model reduced from the dynamic-inflow one (8 states; LQR 9, LQR RSF 14: "
+              "rotor-state feedback), closed around the full model with dynamic "
               f"inflow, with Keller's wake curvature (K_R = {WAKE_CURVATURE:g}), the hybrid (the free wake's inflow "
               "at the trim on top of Pitt–Peters and its rate distortion) and the thesis's free-wake model (no "
               "inflow states, the wake re-relaxed at every perturbation; the six-model pages). LS: loop shaping; MS: mixed "
@@ -1788,9 +1789,10 @@ def _inflow_models_page(r: _Results, ls: _LoopShaping, speeds):
 
 
 def _short_design_name(name: str, design) -> str:
-    """A design's name on page 12's axes (LS: loop shaping, MS: mixed sensitivity); the
-    inflow-set design with the crossover multiple it chose."""
-    short = name.replace("loop shaping", "LS").replace(" mixed sensitivity", " MS")
+    """A design's name on page 12's axes (LS: loop shaping, MS: mixed sensitivity, RSF:
+    rotor-state feedback, on two lines); the inflow-set design with the crossover
+    multiple it chose."""
+    short = name.replace("loop shaping", "LS").replace(" mixed sensitivity", " MS").replace(" rotor-state", "\nRSF")
     if name == _INFLOW_SET:
         from ..analysis.model_set import crossover_scale
 
