@@ -163,15 +163,7 @@ def flap_states(lin: LinearSystem) -> tuple[str, ...]:
     AnalysisError
         If the model names no flap mode or lacks its cyclic coordinates.
     """
-    modes = tuple(getattr(lin, "rotor_modes", ()) or ())
-    if "flap1" not in modes:
-        raise AnalysisError(f"the model names no first flap mode (its rotor modes: {modes or 'none'})")
-    k = modes.index("flap1") + 1
-    names = (f"q{k}_1c", f"q{k}_1s", f"qd{k}_1c", f"qd{k}_1s")
-    missing = [s for s in names if s not in lin.states]
-    if missing:
-        raise AnalysisError(f"the model lacks the flap coordinates {missing}")
-    return names
+    return _first_flap_coordinates(lin, ("1c", "1s"), "flap coordinates")
 
 
 def rotor_states(lin: LinearSystem) -> tuple[str, ...]:
@@ -196,14 +188,21 @@ def rotor_states(lin: LinearSystem) -> tuple[str, ...]:
     AnalysisError
         If the model names no first flap mode or lacks its coordinates.
     """
+    return _first_flap_coordinates(lin, ("0", "1c", "1s"), "rotor coordinates")
+
+
+def _first_flap_coordinates(lin: LinearSystem, harmonics, what: str) -> tuple[str, ...]:
+    """The first flap mode's multiblade coordinates of `harmonics`, then their rates,
+    from the model's ``rotor_modes``; an `AnalysisError` naming `what` if any is
+    missing."""
     modes = tuple(getattr(lin, "rotor_modes", ()) or ())
     if "flap1" not in modes:
         raise AnalysisError(f"the model names no first flap mode (its rotor modes: {modes or 'none'})")
     k = modes.index("flap1") + 1
-    names = tuple(f"{q}{k}_{h}" for q in ("q", "qd") for h in ("0", "1c", "1s"))
+    names = tuple(f"{q}{k}_{h}" for q in ("q", "qd") for h in harmonics)
     missing = [s for s in names if s not in lin.states]
     if missing:
-        raise AnalysisError(f"the model lacks the rotor coordinates {missing}")
+        raise AnalysisError(f"the model lacks the {what} {missing}")
     return names
 
 
