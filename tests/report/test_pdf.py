@@ -203,6 +203,8 @@ def test_loop_shaping_pages_are_drawn_within_the_page():
              for s in speeds}
     nonlinear = {"phi": (t[:31], step[:31]), "theta": "the nonlinear closed loop diverged at t = 0.4 s"}
     ls = _LoopShaping(designs=designs, sigma=sigma, t=t, steps=steps, nonlinear_steps=nonlinear, k_mid=2,
+                      nonlinear_rotor_state={"phi": "the nonlinear closed loop diverged at t = 1.2 s",
+                                             "theta": (t[:31], step[:31, ::-1])},
                       kr_speeds=speeds[1:],
                       note="wake-curvature models (K_R = 1.5) at 40, 80, 120 kt", elapsed=3.0,
                       kr_open_loop={40.0: 0.1, 80.0: 10.7, 120.0: 4.9})
@@ -310,6 +312,11 @@ def test_loop_shaping_analysis_at_80_kt(uh60a_aircraft, uh60a_trims, uh60a_lin, 
         tn, yn = ls.nonlinear_steps[cmd]
         k = np.searchsorted(tn, 1.0)
         assert tn[-1] == pytest.approx(6.0) and abs(yn[k, off]) < 0.1 * abs(yn[k, on])
+        # the rotor-state LQR on the nonlinear model: decoupled, and it holds the command at
+        # 80 kt, where the stabilator schedule's breakpoint makes the loop shaping sag
+        tn, yn = ls.nonlinear_rotor_state[cmd]
+        k = np.searchsorted(tn, 1.0)
+        assert abs(yn[k, off]) < 0.1 * abs(yn[k, on]) and abs(yn[-1, on] - 1.0) < 0.05
 
 
 def test_text_pages_break_at_a_blank_line_and_keep_every_line():

@@ -678,6 +678,9 @@ GENHEL_WAKE_CURVATURE_LIMIT_KT = 20.0
 #: The attitude designs of the loop-shaping page, in the order shown.
 _DESIGN_NAMES = ("loop shaping", "loop shaping 2-DOF", "loop shaping MF", "H∞ mixed sensitivity", "LQR",
                  "LQR rotor-state")
+#: The LQR with rotor-state feedback (`helidyn.analysis.rotor_state_feedback`), also flown
+#: on the nonlinear model at the design speed (page 11).
+_ROTOR_STATE = _DESIGN_NAMES[-1]
 
 #: The loop-shaping form whose steps the loop-shaping page draws: explicit model
 #: following, the same feedback as the 1-DOF design (whose loops the page draws).
@@ -761,6 +764,8 @@ class _LoopShaping:
         The model-following design around the nonlinear model at the design speed, per
         command: (t [s], attitudes (φ, θ) per unit command, shape (n_t, 2)); a str where
         the simulation failed.
+    nonlinear_rotor_state : dict of str to tuple
+        The same for the LQR with rotor-state feedback (`_ROTOR_STATE`).
     k_mid : int
         The design speed's index.
     kr_speeds : tuple of float
@@ -784,6 +789,7 @@ class _LoopShaping:
     note: str
     elapsed: float
     kr_open_loop: dict = dataclasses.field(default_factory=dict)
+    nonlinear_rotor_state: dict = dataclasses.field(default_factory=dict)
 
 
 def _singular_values(abcd, w: np.ndarray) -> np.ndarray:
@@ -887,7 +893,7 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
                   "loop shaping MF": lambda: design_loop_shaping(red, model_following=True),
                   "H∞ mixed sensitivity": lambda: design_hinf(red, method="slycot"),
                   "LQR": lambda: design_lqr(red9),
-                  "LQR rotor-state": lambda: design_rotor_state_feedback(lin)}
+                  _ROTOR_STATE: lambda: design_rotor_state_feedback(lin)}
         wakes = tuple((free_wake or {}).get(s, {}).items())
         others = {label: full for label, full in ((KR_LABEL, kr.get(s)),) + wakes if full is not None}
         if wakes:  # every inflow model of the speed, K_R where GenHel has it
@@ -936,6 +942,7 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
         if not isinstance(d, str):
             steps[speeds_kt[k_mid], name] = _attitude_steps(d, lin=lins[k_mid], t=t)
     nonlinear = _nonlinear_steps(designs[speeds_kt[k_mid], _KEPT_LOOP_SHAPING].design, trims[k_mid], lins[k_mid])
+    nonlinear_rsf = _nonlinear_steps(designs[speeds_kt[k_mid], _ROTOR_STATE].design, trims[k_mid], lins[k_mid])
     if inflow != "dynamic":
         note = f"no wake-curvature models: the report was run with {inflow} inflow"
     else:
@@ -945,7 +952,8 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
                    "sensitivity case: GenHel's UH-60A schedule lowers K_R to 0 at 40 kt)" if beyond else "")
                 + (f"; failed: {'; '.join(failed)}" if failed else ""))
     kr_open_loop = {s: float(np.linalg.eigvals(lin.A).real.max()) for s, lin in kr.items()}
-    return _LoopShaping(designs=designs, sigma=sigma, t=t, steps=steps, nonlinear_steps=nonlinear, k_mid=k_mid,
+    return _LoopShaping(designs=designs, sigma=sigma, t=t, steps=steps, nonlinear_steps=nonlinear,
+                        nonlinear_rotor_state=nonlinear_rsf, k_mid=k_mid,
                         kr_speeds=tuple(kr), note=note,
                         elapsed=time.perf_counter() - start, kr_open_loop=kr_open_loop)
 
@@ -1695,9 +1703,18 @@ def _designs_page(r: _Results, ls: _LoopShaping):
                 continue
             a.plot(ls.t, y[cmd][:, on], "-", color=f"C{j}", lw=1.2, label=name)
             a.plot(ls.t, y[cmd][:, off], "--", color=f"C{j}", lw=0.9)
+        nl = ls.nonlinear_rotor_state.get(cmd)
+        if isinstance(nl, tuple):
+            tn, yn = nl
+            every = max(1, len(tn) // 25)
+            c = f"C{_DESIGN_NAMES.index(_ROTOR_STATE)}"
+            a.plot(tn[::every], yn[::every, on], "o", color=c, ms=3.5, mfc="none", label=f"{_ROTOR_STATE}, nonlinear")
+            a.plot(tn[::every], yn[::every, off], "s", color=c, ms=3, mfc="none")
         a.axhline(1.0, color="k", lw=0.6, ls=":")
-        a.set_title(f"{s_mid:g} kt, unit {cmd}_cmd step on the full model\n(solid: on-axis; dashed: off-axis)",
-                    fontsize=8)
+        a.set_title(f"{s_mid:g} kt, unit {cmd}_cmd step on the full model\n(solid: on-axis; dashed: off-axis)\n"
+                    f"markers: {_ROTOR_STATE} on the nonlinear model ({_NONLINEAR_STEP:g} rad)"
+                    + ("\n" + _wrap(f"nonlinear failed: {nl}", 8, width_in=A4[0] / 2 - 0.6) if isinstance(nl, str)
+                       else ""), fontsize=8)
         a.set_xlabel("time [s]", fontsize=8)
         a.set_ylabel("attitude per unit command", fontsize=8)
         a.tick_params(labelsize=7)
