@@ -58,6 +58,8 @@ class RotorMeasurement:
     """
 
     def __init__(self, model, names):
+        from .. import mbc
+
         picks = []
         for name in names:
             pick = _parse(model, name)
@@ -65,23 +67,40 @@ class RotorMeasurement:
                 raise AnalysisError(f"the design measures {name!r}, which is neither a state of the nonlinear model "
                                     f"nor a multiblade coordinate of its {model.layout.n_modes} blade modes")
             picks.append(pick)
+        L = model.layout
         self.names = tuple(names)
         self._picks = picks
         self._modes = sorted({mode for mode, _, _ in picks})
-        self._layout = model.layout
+        self._blocks = {mode: (L.displacements[mode], L.velocities[mode]) for mode in self._modes}
         self._omega = model.omega
+        # T(ψ) column by column (`helidyn.mbc.mbc_matrix`): harmonic n, cos, sin or constant
+        labels = mbc.harmonic_labels(L.n_blades)
+        self._n = np.array([0.0 if lab in ("0", "d") else float(lab[:-1]) for lab in labels])
+        self._cos = np.array([lab.endswith("c") for lab in labels])
+        self._sin = np.array([lab.endswith("s") for lab in labels])
+        self._constant = np.array([np.ones(L.n_blades) if lab == "0" else (-1.0) ** np.arange(1, L.n_blades + 1)
+                                   if lab == "d" else np.zeros(L.n_blades) for lab in labels]).T
+        self._offsets = 2 * np.pi * np.arange(L.n_blades) / L.n_blades
+        # T(ψ)ᵀ T(ψ) = diag(Nb, Nb/2, ..., Nb): T⁻¹ = diag(1/Nb, 2/Nb, ..., 1/Nb) Tᵀ
+        self._inverse_scale = np.where(self._cos | self._sin, 2.0, 1.0) / L.n_blades
+
+    def _transform(self, psi: float) -> tuple[np.ndarray, np.ndarray]:
+        """T(ψ) and T′(ψ), shape (Nb, Nb), as `helidyn.mbc.mbc_matrix`."""
+        angles = np.outer(psi + self._offsets, self._n)
+        c, s = np.cos(angles), np.sin(angles)
+        T0 = np.where(self._cos, c, np.where(self._sin, s, self._constant))
+        T1 = np.where(self._cos, -self._n * s, np.where(self._sin, self._n * c, 0.0))
+        return T0, T1
 
     def coordinates(self, y: np.ndarray, psi: float) -> np.ndarray:
         """The coordinates of the rotating-frame state `y` (shape (n_states,)) at azimuth
         `psi` [rad], shape (len(names),)."""
-        from .. import mbc
-
-        L = self._layout
-        T0, T1 = mbc.mbc_matrix(L.n_blades, psi), mbc.mbc_matrix(L.n_blades, psi, 1)
+        T0, T1 = self._transform(psi)
+        inverse = self._inverse_scale[:, None] * T0.T
         q_nr, qd_nr = {}, {}
-        for mode in self._modes:
-            q_nr[mode] = np.linalg.solve(T0, y[L.displacements[mode]])
-            qd_nr[mode] = np.linalg.solve(T0, y[L.velocities[mode]] - self._omega * T1 @ q_nr[mode])
+        for mode, (displacements, velocities) in self._blocks.items():
+            q_nr[mode] = inverse @ y[displacements]
+            qd_nr[mode] = inverse @ (y[velocities] - self._omega * T1 @ q_nr[mode])
         return np.array([(qd_nr if velocity else q_nr)[mode][h] for mode, h, velocity in self._picks])
 
 
