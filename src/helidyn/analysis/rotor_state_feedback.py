@@ -14,9 +14,10 @@ body's motion is what the inflow models disagree on. A controller that sees only
 body (`helidyn.analysis.loop_shaping`) must reject that disagreement at the attitude
 loops' bandwidth; one that sees the flap acts on it where it arises. Measured on the
 UH-60A (full 61-state models with dynamic inflow, with K_R = 1.5 and the thesis's free
-wake, at 0, 40, 80 and 120 kt; `studies/loop_shaping_uh60a.py`): the loop-shaping
-designs' off-axis response at 1 s reaches 0.13–0.25 of the on-axis one on the free-wake
-models; this design's stays within 0.048, and its peak over the first second within
+wake, at 0, 40, 80 and 120 kt; `studies/loop_shaping_uh60a.py`): the model-following
+loop-shaping design at the crossover chosen for the inflow models ("MF inflow set") has
+an off-axis response at 1 s of 0.10–0.25 of the on-axis one on the free-wake models
+(0.25 in hover); this design's stays within 0.048, and its peak over the first second within
 0.066, on all three inflow models at all four speeds, with 0.58–0.73 of the command
 reached at 1 s, an overshoot of at most 8 %, the error at 10 s within 0.007 and the
 steady-state error zero.
