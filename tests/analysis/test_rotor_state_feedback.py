@@ -7,10 +7,11 @@ import numpy as np
 import pytest
 
 from helidyn import design_lqr, reduce
-from helidyn.analysis.closed_loop import _rotor_measurement, simulate_closed_loop
+from helidyn.analysis.closed_loop import simulate_closed_loop
 from helidyn.analysis.design import evaluate
 from helidyn.analysis.design_metrics import design_metrics
 from helidyn.analysis.reduction import RIGID_BODY, rotor_states
+from helidyn.analysis.rotor_measurement import MeasuredSignals, trim_at, trim_series
 from helidyn.analysis.rotor_state_feedback import design_rotor_state_feedback
 from helidyn.errors import AnalysisError, AnalysisTypeError
 from tests.conftest import toy_linear_model
@@ -83,7 +84,11 @@ def test_rotor_measurement_inverts_the_multiblade_transform(uh60a_model, uh60a_t
     tr = uh60a_trims[80]
     L = uh60a_model.layout
     names = ["q2_0", "q2_1c", "q2_1s", "qd2_0", "qd2_1c", "qd2_1s", "q1_d", "qd3_1s"]
-    measure = _rotor_measurement(tr, names)
+    signals, coefficients = MeasuredSignals(uh60a_model, names), trim_series(tr)
+
+    def measure(y, psi):
+        return signals.perturbation(y, psi, np.zeros(0), trim_at(coefficients, psi))
+
     rng = np.random.default_rng(3)
     for psi in (0.0, 0.3141, 2.0001, 5.9):
         y_trim = state_at(tr, psi)[0]
@@ -95,6 +100,10 @@ def test_rotor_measurement_inverts_the_multiblade_transform(uh60a_model, uh60a_t
         expected = [x_nr[(L.velocities if n.startswith("qd") else L.displacements)
                          [int(n.split("_")[0].lstrip("qd")) - 1, labels.index(n.split("_")[1])]] for n in names]
         np.testing.assert_allclose(measure(y, psi), expected, rtol=1e-9, atol=1e-14)
+        # mixed with states of the model, each signal in its own slot
+        mixed = MeasuredSignals(uh60a_model, ["theta", "q2_1c", "p"]).values(y, psi)
+        np.testing.assert_array_equal(mixed[[0, 2]], y[[L.index("theta"), L.index("p")]])
+        assert mixed[1] == pytest.approx(signals.values(y, psi)[1], rel=1e-12)
 
 
 def test_rotor_state_feedback_on_the_nonlinear_model_follows_the_linear(uh60a_lin, uh60a_trims, rsf_designs):
@@ -125,7 +134,7 @@ def test_rotor_state_feedback_errors(uh60a_lin):
         design_lqr(red, command="reference", integral=())
 
 
-def test_rotor_measurement_names_a_bad_signal(uh60a_trims):
+def test_rotor_measurement_names_a_bad_signal(uh60a_model):
     for bad in ("q9_1c", "qd2_2c", "beta_1c", "q2"):
         with pytest.raises(AnalysisError, match=repr(bad)):
-            _rotor_measurement(uh60a_trims[0], [bad])
+            MeasuredSignals(uh60a_model, ["phi", bad])

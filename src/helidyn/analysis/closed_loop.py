@@ -144,27 +144,26 @@ def _closed_loop_rhs(design: Design, trim_result, r: np.ndarray):
     y_trim : ndarray, shape (n_states,)
     """
     from ..trim import state_at
+    from .rotor_measurement import MeasuredSignals, trim_at, trim_series
 
     model = trim_result.model
     L = model.layout
     Kc = design.controller
     meas = [s for s in Kc.input_labels if not s.endswith("_cmd")]
     y_trim, u_trim = state_at(trim_result, 0.0)
-    body = [s for s in meas if s in L.names]
-    rotor = [s for s in meas if s not in L.names]
-    im = [L.index(s) for s in body]
-    order = [meas.index(s) for s in body + rotor]  # measured signals as [body; rotor] -> controller order
-    rotor_measurement = _rotor_measurement(trim_result, rotor) if rotor else None
+    signals = MeasuredSignals(model, meas)
+    body_trim = y_trim[signals.body_index]
+    coefficients = trim_series(trim_result) if signals.rotor_names else None  # the periodic trim, for the rotor
     ic = [list(L.inputs).index(s) for s in design.inputs]
     Ak, Bk, Ck, Dk = (np.asarray(x, float) for x in (Kc.A, Kc.B, Kc.C, Kc.D))
-    nr = len(r)
-    Bk, Dk = Bk[:, list(range(nr)) + [nr + j for j in order]], Dk[:, list(range(nr)) + [nr + j for j in order]]
     omega = model.omega
     ns = L.n_states
 
     def f(ti, x):
         y, xk = x[:ns], x[ns:]
-        e_in = np.concatenate([r, y[im] - y_trim[im]] + ([rotor_measurement(y, omega * ti)] if rotor else []))
+        psi = omega * ti
+        trim_state = trim_at(coefficients, psi) if coefficients is not None else None
+        e_in = np.concatenate([r, signals.perturbation(y, psi, body_trim, trim_state)])
         u = u_trim.copy()
         u[ic] += Ck @ xk + Dk @ e_in
         try:
@@ -174,24 +173,6 @@ def _closed_loop_rhs(design: Design, trim_result, r: np.ndarray):
         return np.concatenate([ydot, Ak @ xk + Bk @ e_in])
 
     return f, np.concatenate([y_trim, np.zeros(Ak.shape[0])]), y_trim
-
-
-def _rotor_measurement(trim_result, names):
-    """A function (y, ψ) ↦ the multiblade coordinates `names` of the perturbation
-    y − y*(ψ) of the rotating-frame state y from the periodic trim at azimuth ψ [rad],
-    shape (len(names),): the linear model's rotor states
-    (`helidyn.analysis.rotor_measurement`).
-
-    Raises
-    ------
-    AnalysisError
-        If a name is not a multiblade coordinate of the model's blade modes.
-    """
-    from .rotor_measurement import RotorMeasurement, trim_at, trim_series
-
-    measurement = RotorMeasurement(trim_result.model, names)
-    coefficients = trim_series(trim_result)
-    return lambda y, psi: measurement.coordinates(y - trim_at(coefficients, psi), psi)
 
 
 def _moving_average(x: np.ndarray, window: int) -> np.ndarray:

@@ -10,7 +10,9 @@ frame; at azimuth ψ (of blade 1) the fixed-frame coordinates are (`helidyn.mbc`
 and the linear model's rotor states are those of the perturbation y − y*(ψ) from the
 periodic trim y*(ψ). The trim is a Fourier series of its harmonics, so y*(ψ) is taken
 exactly from its values at 4H + 8 azimuths (H the trim's harmonics) by the discrete
-Fourier transform (`trim_series`, `trim_at`).
+Fourier transform (`trim_series`, `trim_at`). `MeasuredSignals` gives a controller's
+measured signals in its order, states of the model and rotor coordinates alike: the one
+measurement of `simulate_closed_loop` and of the gain schedule's `simulate_schedule`.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ import numpy as np
 
 from ..errors import AnalysisError
 
-__all__ = ["RotorMeasurement", "is_rotor_coordinate", "trim_series", "trim_at"]
+__all__ = ["MeasuredSignals", "RotorMeasurement", "is_rotor_coordinate", "trim_series", "trim_at"]
 
 
 def is_rotor_coordinate(model, name: str) -> bool:
@@ -102,6 +104,57 @@ class RotorMeasurement:
             q_nr[mode] = inverse @ y[displacements]
             qd_nr[mode] = inverse @ (y[velocities] - self._omega * T1 @ q_nr[mode])
         return np.array([(qd_nr if velocity else q_nr)[mode][h] for mode, h, velocity in self._picks])
+
+
+class MeasuredSignals:
+    """The signals a controller measures, in its order, from the nonlinear model's
+    rotating-frame state: a state of the model as it is, a rotor multiblade coordinate
+    by `RotorMeasurement`.
+
+    Parameters
+    ----------
+    model : Model
+    names : sequence of str
+
+    Attributes
+    ----------
+    names, body_names, rotor_names : tuple of str
+        All the signals; those that are states of the model; the rotor coordinates.
+    body_index : ndarray of int
+        Positions of `body_names` in the model's state vector.
+    body_slots : ndarray of int
+        Positions of `body_names` among `names`.
+
+    Raises
+    ------
+    AnalysisError
+        If a name is neither a state of the model nor a rotor coordinate.
+    """
+
+    def __init__(self, model, names):
+        L = model.layout
+        self.names = tuple(names)
+        self.body_names = tuple(s for s in self.names if s in L.names)
+        self.rotor_names = tuple(s for s in self.names if s not in L.names)
+        self.body_index = np.array([L.index(s) for s in self.body_names], dtype=int)
+        self.body_slots = np.array([i for i, s in enumerate(self.names) if s in L.names], dtype=int)
+        self._rotor_slots = np.array([i for i, s in enumerate(self.names) if s not in L.names], dtype=int)
+        self._rotor = RotorMeasurement(model, self.rotor_names) if self.rotor_names else None
+
+    def perturbation(self, y: np.ndarray, psi: float, body_trim: np.ndarray, trim_state=None) -> np.ndarray:
+        """The signals of the state `y` (shape (n_states,)) at azimuth `psi` [rad] less the
+        trim's, shape (len(names),): the body ones less `body_trim` (shape
+        (len(body_names),)), the rotor ones those of y − `trim_state` (the trim's
+        rotating-frame state at `psi`, needed only with rotor coordinates)."""
+        out = np.empty(len(self.names))
+        out[self.body_slots] = y[self.body_index] - body_trim
+        if self._rotor is not None:
+            out[self._rotor_slots] = self._rotor.coordinates(y - trim_state, psi)
+        return out
+
+    def values(self, y: np.ndarray, psi: float) -> np.ndarray:
+        """The signals of the state `y` at azimuth `psi` [rad], shape (len(names),)."""
+        return self.perturbation(y, psi, 0.0, np.zeros_like(y))
 
 
 def trim_series(trim_result) -> np.ndarray:

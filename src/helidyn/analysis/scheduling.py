@@ -262,12 +262,9 @@ def schedule_designs(model, speeds, *, design=None, keep: str = "rigid_body_with
 def _trim_states(model, names, y: np.ndarray) -> np.ndarray:
     """The trim's value of each fed-back state at ψ = 0: a state of the model, or a
     rotor multiblade coordinate (rotor-state feedback)."""
-    from .rotor_measurement import RotorMeasurement
+    from .rotor_measurement import MeasuredSignals
 
-    L = model.layout
-    rotor = [s for s in names if s not in L.names]
-    coordinates = dict(zip(rotor, RotorMeasurement(model, rotor).coordinates(y, 0.0))) if rotor else {}
-    return np.array([coordinates[s] if s in coordinates else y[L.index(s)] for s in names])
+    return MeasuredSignals(model, names).values(y, 0.0)
 
 
 def _check_speeds(speeds, *, schedule: bool) -> np.ndarray:
@@ -534,7 +531,7 @@ def simulate_schedule(scheduled: ScheduledDesign, profile: SpeedProfile, *, fixe
     from ..simulate import _rk4
     from ..trim import state_at
     from .closed_loop import _moving_average
-    from .rotor_measurement import RotorMeasurement, trim_at
+    from .rotor_measurement import MeasuredSignals, trim_at
 
     if not isinstance(scheduled, ScheduledDesign):
         raise AnalysisTypeError(f"scheduled must be a ScheduledDesign; got {type(scheduled).__name__}")
@@ -552,12 +549,8 @@ def simulate_schedule(scheduled: ScheduledDesign, profile: SpeedProfile, *, fixe
                             f"track {scheduled.tracked} and feed back {scheduled.feedback_states}")
     model = scheduled.model
     L = model.layout
-    rotor = scheduled.rotor_states
-    body = [s for s in scheduled.feedback_states if s not in rotor]
-    im = [L.index(s) for s in body]
-    jb = [scheduled.feedback_states.index(s) for s in body]
-    jr = [scheduled.feedback_states.index(s) for s in rotor]
-    measurement = RotorMeasurement(model, rotor) if rotor else None
+    signals = MeasuredSignals(model, scheduled.feedback_states)
+    im, jb = signals.body_index, signals.body_slots
     ic = [list(L.inputs).index(s) for s in scheduled.inputs]
     iv = [L.index("u"), L.index("v"), L.index("w")]
     iu, ju = L.index("u"), scheduled.feedback_states.index("u")
@@ -577,13 +570,10 @@ def simulate_schedule(scheduled: ScheduledDesign, profile: SpeedProfile, *, fixe
         xs, us = scheduled.trim_point(V)
         r = np.zeros(n_r)
         r[pitch] = k_v * (y[iu] - float(_interpolate(speeds, u_star, profile(t))))
-        w = np.empty(n_r + len(scheduled.feedback_states))
-        w[:n_r] = r
-        w[[n_r + j for j in jb]] = y[im] - xs[jb]
-        if rotor:  # the perturbation from the trim at V and at this azimuth
-            psi = model.omega * t
-            y_star = trim_at(_interpolate(speeds, scheduled.trim_series, V), psi)
-            w[[n_r + j for j in jr]] = measurement.coordinates(y - y_star, psi)
+        psi = model.omega * t
+        # the rotor coordinates are measured about the trim at V and at this azimuth
+        y_star = trim_at(_interpolate(speeds, scheduled.trim_series, V), psi) if signals.rotor_names else None
+        w = np.concatenate([r, signals.perturbation(y, psi, xs[jb], y_star)])
         u = u_base.copy()
         u[ic] = us + Cc @ z + Dc @ w
         return u, Ac @ z + Bc @ w, xs
@@ -612,4 +602,4 @@ def simulate_schedule(scheduled: ScheduledDesign, profile: SpeedProfile, *, fixe
                              states=_moving_average(Y[:, im], window),
                              scheduled_states=np.array([w[2][jb] for w in laws]),
                              controls=_moving_average(np.array([w[0][ic] for w in laws]), window),
-                             names=tuple(body), inputs=scheduled.inputs)
+                             names=signals.body_names, inputs=scheduled.inputs)
