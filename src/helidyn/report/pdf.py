@@ -900,6 +900,13 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
             model_set = {"dynamic inflow": lin} | {label: full for label, full in others.items()
                                                   if label != KR_LABEL or s <= GENHEL_WAKE_CURVATURE_LIMIT_KT}
             builds[_INFLOW_SET] = lambda: design_for_models(red, model_set).design
+        reductions = {}
+
+        def reduced(label, states):  # one reduction per model and design-model state set
+            if (label, states) not in reductions:
+                reductions[label, states] = reduce(others[label], keep=list(states))
+            return reductions[label, states]
+
         for name in _DESIGN_NAMES + ((_INFLOW_SET,) if _INFLOW_SET in builds else ()):
             if name == "H∞ mixed sensitivity" and k != k_mid:
                 continue  # SLICOT's synthesis takes seconds a speed: the report's own design only
@@ -911,8 +918,8 @@ def _loop_shaping(ac, speeds_kt, trims, lins, k_mid: int, lqr, hinf, inflow: str
                     b = generalized_margin(d)
                     on = {label: design_metrics(d, full) for label, full in others.items()}
                     # each other model reduced to the design model's states, as the feedback sees it
-                    gaps = {label: design_nu_gap(d, d.plant, reduce(full, keep=list(d.plant.states)))
-                            for label, full in others.items()}
+                    gaps = {label: design_nu_gap(d, d.plant, reduced(label, tuple(d.plant.states)))
+                            for label in others}
                     # page 12's speeds only: about 0.4 s a design and model
                     blends = {label: blend_stability_interval(d, lin, full, points=_BLEND_POINTS)
                               for label, full in others.items()} if wakes else {}
