@@ -145,17 +145,18 @@ class ScheduledDesign:
         return tuple(_interpolate(self.speeds, m, speed) for m in self.controllers)
 
     def design_at(self, speed: float, plant) -> Design:
-        """A `Design` whose controller is the one interpolated at V, on `plant` (the
-        linear model it is evaluated with; only its state names are used here)."""
+        """A `Design` whose controller is the one interpolated at V (its matrices entry by
+        entry; for an LQR in its integral form that is the law of the module notes with
+        K(V)), and K = K(V) for an LQR, on `plant` (the linear model it is evaluated
+        with; only its state names are used here)."""
         import control
 
         template = self.designs[0]
-        if template.kind == "lqr" and template.weights.get("command", "integral") == "integral":
-            return _design_with_gain(template, self.gain(speed), plant)
         c = template.controller
-        return dataclasses.replace(template, controller=control.ss(*self.controller_matrices(speed),
-                                                                   inputs=c.input_labels, outputs=c.output_labels,
-                                                                   states=c.state_labels), plant=plant)
+        controller = control.ss(*self.controller_matrices(speed), inputs=c.input_labels, outputs=c.output_labels,
+                                states=c.state_labels)
+        K = self.gain(speed) if template.K.size else template.K
+        return dataclasses.replace(template, controller=controller, K=K, plant=plant)
 
 
 def _interpolate(x: np.ndarray, values: np.ndarray, at: float) -> np.ndarray:
@@ -167,17 +168,6 @@ def _interpolate(x: np.ndarray, values: np.ndarray, at: float) -> np.ndarray:
     i = min(max(int(x.searchsorted(at, side="right")) - 1, 0), x.size - 2)
     t = (at - float(x[i])) / (float(x[i + 1]) - float(x[i]))
     return (1.0 - t) * values[i] + t * values[i + 1]
-
-
-def _design_with_gain(template: Design, K: np.ndarray, plant) -> Design:
-    """`template` with its state-feedback gain replaced by K (same states, integrals and
-    inputs): the controller rebuilt, the closed loop left as the template's."""
-    from .lqr import _controller
-
-    states = template.feedback_states
-    Ci = np.eye(len(states))[[states.index(s) for s in template.tracked]]
-    return dataclasses.replace(template, controller=_controller(states, template.tracked, template.inputs, Ci, K),
-                               K=K, plant=plant)
 
 
 def schedule_designs(model, speeds, *, design=None, keep: str = "rigid_body_with_heading", azimuths: int = 4,
