@@ -417,8 +417,8 @@ def main(argv=None) -> int:
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     write_pdf(os.fspath(out / "loop_shaping_uh60a.pdf"),
-              [figure(rows)] + text_pages("UH-60A attitude designs: loop shaping, mixed sensitivity, LQR, rotor-state "
-                                          "feedback", lines, per_page=64, fontsize=7.5))
+              [figure(rows)] + text_pages("UH-60A attitude designs: loop shaping, mixed sensitivity, LQRs", lines,
+                                          per_page=64, fontsize=7.5))
     return 0
 
 
