@@ -13,6 +13,7 @@ from helidyn import FlightCondition, trim
 from helidyn.wake import PeriodicWake, physical_core_wake_options, solve_wake
 from helidyn.wake.circulation import blade_kinematics
 from helidyn.wake.continuation import continue_in_core
+from helidyn.wake.periodic import stalled
 
 CHORD = 0.527
 MU = 0.3
@@ -72,6 +73,23 @@ def test_continuation_arguments_are_named():
         continue_in_core(periodic, 0.05, first_ratio=1.2)
     with pytest.raises(ValueError, match="smallest_ratio"):
         continue_in_core(periodic, 0.05, smallest_ratio=0.0)
+    for steps in (0, 2.5):
+        with pytest.raises(ValueError, match="stall_steps"):
+            continue_in_core(periodic, 0.05, stall_steps=steps)
+
+
+def test_stall_test():
+    """A Newton history is stalled when its last n residuals stay above half of the best
+    one before them: the Bo105's at μ = 0.05 (0.28 chord, its first eleven residuals) is
+    stalled over 10; a history halving every 10 steps, one with fewer than n + 1 entries,
+    or the test switched off (None) are not."""
+    bo105 = [2.5e-4, 2.7e-4, 2.2e-4, 2.2e-4, 3.5e-4, 2.2e-4, 2.1e-4, 2.3e-4, 2.2e-4, 2.1e-4, 2.1e-4]
+    assert stalled(bo105, 10)
+    assert not stalled(bo105, None)
+    assert not stalled(bo105[:10], 10)
+    slow = list(0.1 * 0.5 ** (np.arange(30) / 9.5))
+    assert not any(stalled(slow[: n + 1], 10) for n in range(30))
+    assert stalled([1.0] + [0.6] * 10, 10) and not stalled([1.0] + [0.6] * 9 + [0.49], 10)
 
 
 def test_solve_wake_checks_the_continuation_core(uh60a_model, uh60a_trims):

@@ -78,7 +78,7 @@ def _predictor(states, cores, core: float):
 
 def continue_in_core(periodic: PeriodicWake, target: float, *, first_ratio: float = 0.85,
                      tolerance: float = 1e-9, step_tolerance: float = 1e-6, newton_steps: int = 40,
-                     smallest_ratio: float = 0.99, progress=None):
+                     smallest_ratio: float = 0.99, stall_steps: int | None = 10, progress=None):
     """Follow the periodic wake from its problem's r_c0 down to `target`.
 
     Parameters
@@ -98,6 +98,10 @@ def continue_in_core(periodic: PeriodicWake, target: float, *, first_ratio: floa
         Newton–Krylov steps allowed per try.
     smallest_ratio : float
         A step needing a core ratio closer to 1 than this fails the continuation.
+    stall_steps : int, optional
+        A try whose ‖F‖∞ has not halved in this many Newton steps is given up
+        (`helidyn.wake.periodic.stalled`) and retried with a shorter step; None: the
+        try runs its `newton_steps`.
     progress : callable, optional
         Called with each accepted `ContinuationStep`.
 
@@ -123,6 +127,8 @@ def continue_in_core(periodic: PeriodicWake, target: float, *, first_ratio: floa
     for name, value in (("first_ratio", first_ratio), ("smallest_ratio", smallest_ratio)):
         if not 0.0 < value < 1.0:
             raise ValueError(f"{name} must be in (0, 1); got {value!r}")
+    if stall_steps is not None and not (isinstance(stall_steps, int) and stall_steps >= 1):
+        raise ValueError(f"stall_steps must be a positive integer or None; got {stall_steps!r}")
     cores = [start]
     states = [(periodic.geometry, periodic.circulation, periodic.near_wake_inflow)]
     ratio, steps, current = float(first_ratio), [], periodic
@@ -133,7 +139,8 @@ def continue_in_core(periodic: PeriodicWake, target: float, *, first_ratio: floa
         trial = current.with_problem(replace(current.problem, initial_core_radius=core),
                                      *_predictor(states, cores, core))
         try:
-            history = trial.solve(tolerance=tolerance if last else step_tolerance, max_steps=newton_steps)
+            history = trial.solve(tolerance=tolerance if last else step_tolerance, max_steps=newton_steps,
+                                  stall_steps=stall_steps)
         except WakeNewtonError as err:
             ratio = math.sqrt(core / cores[-1])
             if ratio > smallest_ratio:

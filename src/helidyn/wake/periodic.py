@@ -49,12 +49,27 @@ from ..errors import HelidynError
 from .problem import WakeProblem
 from .relaxation import sweep
 
-__all__ = ["PeriodicWake", "TangentResult", "WakeNewtonError"]
+__all__ = ["PeriodicWake", "TangentResult", "WakeNewtonError", "stalled"]
 
 
 class WakeNewtonError(HelidynError, RuntimeError):
     """The Newton–Krylov solution of the periodic wake, or one of its linear solves, did
     not converge; the message gives the residual history."""
+
+
+def stalled(history, steps: int | None) -> bool:
+    """Whether an iteration has stalled: its last `steps` residuals (‖F‖∞ in `history`,
+    start first) are all above half of the best one before them (never with `steps`
+    None, or fewer than `steps` + 1 residuals)."""
+    if steps is None or len(history) <= steps:
+        return False
+    return min(history[-steps:]) > 0.5 * min(history[:-steps])
+
+
+def _outcome(history, max_steps: int) -> str:
+    """"stalled after n steps before" or "did not reach in n steps" (for the messages)."""
+    n = len(history) - 1
+    return f"stalled after {n} steps before reaching" if n < max_steps else f"did not reach in {max_steps} steps"
 
 
 @dataclass(frozen=True)
@@ -284,7 +299,7 @@ class PeriodicWake:
         return LinearOperator((z.size, z.size), matvec=matvec, dtype=float)
 
     def solve(self, *, tolerance: float = 1e-9, max_steps: int | None = None, gmres_tolerance: float = 1e-3,
-              max_products: int = 400, method: str = "newton"):
+              max_products: int = 400, method: str = "newton", stall_steps: int | None = None):
         """Newton–Krylov: refine the unknowns in place until ‖F‖∞ < `tolerance`.
 
         Parameters
@@ -302,6 +317,9 @@ class PeriodicWake:
             solution (a relaxed wake). "continuation": pseudo-transient continuation
             (`_continuation`), which also converges from far away (a wake whose
             relaxation stalls, e.g. with the physical core).
+        stall_steps : int, optional
+            Give up early when ‖F‖∞ has not fallen below half of its best value
+            `stall_steps` steps before (`stalled`); default: never.
 
         Returns
         -------
@@ -311,13 +329,15 @@ class PeriodicWake:
         Raises
         ------
         WakeNewtonError
-            If the residual does not fall below `tolerance` in `max_steps`.
+            If the residual does not fall below `tolerance` in `max_steps` (or it stalls).
         """
+        if stall_steps is not None and not (isinstance(stall_steps, int) and stall_steps >= 1):
+            raise ValueError(f"stall_steps must be a positive integer or None; got {stall_steps!r}")
         if method not in ("newton", "continuation"):
             raise ValueError(f"method must be 'newton' or 'continuation'; got {method!r}")
         if method == "continuation":
             return self._continuation(tolerance, 80 if max_steps is None else max_steps, gmres_tolerance,
-                                      max_products)
+                                      max_products, stall_steps)
         max_steps = 10 if max_steps is None else max_steps
 
         def newton_step(z, f):
@@ -330,18 +350,19 @@ class PeriodicWake:
                 f_new = self.residual(z + step * dz)
             return z + step * dz, f_new
 
-        z, history = self._iterate(newton_step, tolerance, max_steps)
-        return self._finish(z, history, tolerance, f"Newton–Krylov did not reach |F| < {tolerance:.1e} in {max_steps} "
-                            f"steps; |F| history {', '.join(f'{h:.1e}' for h in history)}")
+        z, history = self._iterate(newton_step, tolerance, max_steps, stall_steps)
+        return self._finish(z, history, tolerance, f"Newton–Krylov {_outcome(history, max_steps)} |F| < {tolerance:.1e}; "
+                            f"|F| history {', '.join(f'{h:.1e}' for h in history)}")
 
-    def _iterate(self, step, tolerance: float, max_steps: int):
-        """From the present unknowns, z, F ← step(z, F) until ‖F‖∞ < `tolerance` or
-        `max_steps` are taken: (z, ‖F‖∞ at the start and after each step)."""
+    def _iterate(self, step, tolerance: float, max_steps: int, stall_steps: int | None = None):
+        """From the present unknowns, z, F ← step(z, F) until ‖F‖∞ < `tolerance`,
+        `max_steps` are taken or it `stalled` over `stall_steps`: (z, ‖F‖∞ at the start
+        and after each step)."""
         z = self.pack()
         f = self.residual(z)
         history = [float(np.max(np.abs(f)))]
         for _ in range(max_steps):
-            if history[-1] < tolerance:
+            if history[-1] < tolerance or stalled(history, stall_steps):
                 break
             z, f = step(z, f)
             history.append(float(np.max(np.abs(f))))
@@ -358,7 +379,7 @@ class PeriodicWake:
         return history
 
     def _continuation(self, tolerance: float, max_steps: int, gmres_tolerance: float, max_products: int,
-                      dt: float = 0.5):
+                      stall_steps: int | None = None, dt: float = 0.5):
         """Pseudo-transient continuation (Kelley & Keyes, SIAM J. Numer. Anal. 35(2),
         1998) of dz/dτ = F(z): each step solves (I/Δτ − J) δz = F by GMRES; Δτ grows by
         switched evolution relaxation (Mulder & van Leer 1985), Δτ ← Δτ ‖F_old‖/‖F_new‖,
@@ -386,9 +407,9 @@ class PeriodicWake:
             pseudo_time[0] = 0.25 * dt
             return z, f
 
-        z, history = self._iterate(continuation_step, tolerance, max_steps)
-        return self._finish(z, history, tolerance, f"pseudo-transient continuation did not reach |F| < {tolerance:.1e} "
-                            f"in {max_steps} steps; |F| last five {', '.join(f'{h:.1e}' for h in history[-5:])}")
+        z, history = self._iterate(continuation_step, tolerance, max_steps, stall_steps)
+        return self._finish(z, history, tolerance, f"pseudo-transient continuation {_outcome(history, max_steps)} "
+                            f"|F| < {tolerance:.1e}; |F| last five {', '.join(f'{h:.1e}' for h in history[-5:])}")
 
     @staticmethod
     def _gmres(operator, b, rtol, max_products):
