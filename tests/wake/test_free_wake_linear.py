@@ -19,7 +19,7 @@ import helidyn
 from helidyn import floquet_check, linearize, mbc, trim_with_wake
 from helidyn.linearize import _scales
 from helidyn.wake.circulation import blade_kinematics, kinematics_of_states
-from helidyn.wake.periodic import PeriodicWake
+from helidyn.wake.periodic import PeriodicWake, counted_gmres
 
 #: The coarsest wake, with the one-chord vortex–blade interaction core at the blade
 #: elements (the UH-60A chord, 0.527 m) that the wake's rate derivatives need
@@ -292,7 +292,7 @@ def test_recycled_krylov_space_solves_a_sequence_of_systems_with_fewer_products(
     counts = []
     for k in range(6):
         b = base + 0.3 * rng.standard_normal(n)
-        x, products = space.solve(op, b, 1e-8, 600, PeriodicWake._gmres)
+        x, products = space.solve(op, b, 1e-8, 600, counted_gmres)
         assert np.linalg.norm(J @ x - b) <= 2e-8 * np.linalg.norm(b)
         assert np.allclose(x, np.linalg.solve(J, b), rtol=0, atol=1e-6 * np.abs(np.linalg.solve(J, b)).max())
         counts.append(products)

@@ -49,7 +49,7 @@ from ..errors import HelidynError
 from .problem import WakeProblem
 from .relaxation import sweep
 
-__all__ = ["PeriodicWake", "TangentResult", "WakeNewtonError", "stalled"]
+__all__ = ["PeriodicWake", "TangentResult", "WakeNewtonError", "counted_gmres", "stalled"]
 
 
 class WakeNewtonError(HelidynError, RuntimeError):
@@ -64,6 +64,27 @@ def stalled(history, steps: int | None) -> bool:
     if steps is None or len(history) <= steps:
         return False
     return min(history[-steps:]) > 0.5 * min(history[:-steps])
+
+
+def counted_gmres(operator, b, rtol: float, max_products: int):
+    """GMRES (scipy, restarted every 120 products) on `operator` x = b to a relative
+    residual `rtol`, with at most about `max_products` products; returns (x, products).
+
+    Raises
+    ------
+    WakeNewtonError
+        If GMRES breaks down (scipy's info < 0).
+    """
+    count = [0]
+
+    def callback(_):
+        count[0] += 1
+
+    x, info = gmres(operator, b, rtol=rtol, atol=0.0, restart=min(max_products, 120), maxiter=max(1, max_products // 120),
+                    callback=callback, callback_type="pr_norm")
+    if info < 0:
+        raise WakeNewtonError(f"periodic wake: GMRES failed (info {info})")
+    return x, count[0]
 
 
 def _outcome(history, max_steps: int) -> str:
@@ -158,7 +179,7 @@ class _RecycledSpace:
 
     def solve(self, operator, b, rtol: float, max_products: int, gmres_solve):
         """(x, products) with ‖J x − b‖ ≲ `rtol` ‖b‖; `gmres_solve` is
-        `PeriodicWake._gmres`."""
+        `counted_gmres`."""
         pairs = []
 
         def matvec(v):
@@ -341,7 +362,7 @@ class PeriodicWake:
         max_steps = 10 if max_steps is None else max_steps
 
         def newton_step(z, f):
-            dz, _ = self._gmres(self._operator(z, f), -f, gmres_tolerance, max_products)
+            dz, _ = counted_gmres(self._operator(z, f), -f, gmres_tolerance, max_products)
             step, f_new = 1.0, self.residual(z + dz)
             for _ in range(5):  # backtracking on the residual's norm
                 if np.linalg.norm(f_new) < np.linalg.norm(f):
@@ -399,7 +420,7 @@ class PeriodicWake:
         def continuation_step(z, f):
             jac, dt = self._operator(z, f), pseudo_time[0]
             op = LinearOperator(jac.shape, matvec=lambda v: np.ravel(v) / dt - jac.matvec(v), dtype=float)
-            dz, _ = self._gmres(op, f, gmres_tolerance, max_products)
+            dz, _ = counted_gmres(op, f, gmres_tolerance, max_products)
             f_new = self.residual(z + dz)
             if np.all(np.isfinite(f_new)) and np.linalg.norm(f_new) < 2.0 * np.linalg.norm(f):
                 pseudo_time[0] = min(dt * np.linalg.norm(f) / max(np.linalg.norm(f_new), 1e-300), 1e8)
@@ -410,20 +431,6 @@ class PeriodicWake:
         z, history = self._iterate(continuation_step, tolerance, max_steps, stall_steps)
         return self._finish(z, history, tolerance, f"pseudo-transient continuation {_outcome(history, max_steps)} "
                             f"|F| < {tolerance:.1e}; |F| last five {', '.join(f'{h:.1e}' for h in history[-5:])}")
-
-    @staticmethod
-    def _gmres(operator, b, rtol, max_products):
-        """GMRES with a count of its products; returns (x, products)."""
-        count = [0]
-
-        def callback(_):
-            count[0] += 1
-
-        x, info = gmres(operator, b, rtol=rtol, atol=0.0, restart=min(max_products, 120), maxiter=max(1, max_products // 120),
-                        callback=callback, callback_type="pr_norm")
-        if info < 0:
-            raise WakeNewtonError(f"periodic wake: GMRES failed (info {info})")
-        return x, count[0]
 
     # ------------------------------------------------------------------ tangent
     def _factored(self, z, central: bool):
@@ -488,7 +495,7 @@ class PeriodicWake:
 
             dz, n_it, res = lu_solve(self._factored(z, opposite is not None), rhs), 0, 0.0
         else:
-            dz, n_it = self._recycled.solve(op, rhs, tolerance, max_products, self._gmres)
+            dz, n_it = self._recycled.solve(op, rhs, tolerance, max_products, counted_gmres)
             res = float(np.linalg.norm(op.matvec(dz) - rhs) / norm)
             if not res <= 10.0 * tolerance:
                 raise WakeNewtonError(f"wake tangent: GMRES reached a relative residual of {res:.1e} in {n_it} "
