@@ -30,6 +30,21 @@ elements see the free vortices through their own one-chord core, so the free
 vortices' core moves the inflow by under 1 %. With at most 20 Newton steps the step
 from 0.17 to 0.15 chord did not converge (|F|∞ 0.25 → 0.044); through 0.16 it did:
 the branch has no fold there, the step was too long for Newton.
+
+Where the branch folds, no step is short enough. A try whose ‖F‖∞ has not halved in
+`stall_steps` Newton steps is given up (`helidyn.wake.periodic.stalled`), and each
+step records the secant slope ‖Δz‖/|Δr_c0|, which grows without bound towards a
+fold. Measured on the Bo105 at μ = 0.05 (15° grid, 2 free + 1 far turns): from 0.3
+chord the continuation stops at r_c0 = 0.0754 m (0.279 chord), its Newton stalling at
+|F|∞ 2e-4 with the residual at the end of the far wake. There ‖dz/dr_c0‖ (the tangent,
+J dz = −∂F/∂r_c0 by GMRES) is 187, 256 and 495 /m at r_c0 = 0.07544, 0.0752 and
+0.0750 m: 1/‖dz/dr_c0‖² falls linearly in r_c0 (slope 0.0556 m on both intervals),
+the signature of a fold (saddle-node) at r_c0 = 0.07493 m, 0.2775 chord, and
+Newton fails at 0.0749 m. Pseudo-arclength continuation (Keller 1977; scratch,
+steps of 0.05–0.6 in the scaled unknowns) turns there and follows the branch back up
+to 0.330 chord, down to 0.326 and up past 0.36 chord: the periodic wakes of that
+branch do not reach the physical core. Whether a wake with the 0.1-chord core
+exists there on another branch is open.
 """
 
 from __future__ import annotations
@@ -37,6 +52,8 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, replace
+
+import numpy as np
 
 from .periodic import PeriodicWake, WakeNewtonError
 
@@ -57,6 +74,10 @@ class ContinuationStep:
         ‖F‖∞ of the predictor and of the solution.
     elapsed : float
         Wall time of the step, failed tries included [s].
+    slope : float
+        ‖Δz‖₂/|Δr_c0| of the secant from the step before, z the scaled unknowns
+        (`PeriodicWake.pack`) [1/m]: it grows without bound towards a fold of the
+        branch (as 1/sqrt(r_c0 − r_fold)).
     """
 
     core_radius: float
@@ -64,6 +85,7 @@ class ContinuationStep:
     start_residual: float
     residual: float
     elapsed: float
+    slope: float
 
 
 def _predictor(states, cores, core: float):
@@ -74,6 +96,14 @@ def _predictor(states, cores, core: float):
     (g1, c1, l1), (g2, c2, l2) = states[-2], states[-1]
     t = (core - cores[-1]) / (cores[-1] - cores[-2])
     return g2 + t * (g2 - g1), c2 + t * (c2 - c1), l2 + t * (l2 - l1)
+
+
+def _slopes(steps) -> str:
+    """The last secant slopes for a failure message (a fold shows as their growth)."""
+    if len(steps) < 2:
+        return ""
+    last = ", ".join(f"{s.slope:.3g}" for s in steps[-4:])
+    return f" (secant slopes |dz|/dr_c0 of the last steps {last} /m)"
 
 
 def continue_in_core(periodic: PeriodicWake, target: float, *, first_ratio: float = 0.85,
@@ -145,13 +175,15 @@ def continue_in_core(periodic: PeriodicWake, target: float, *, first_ratio: floa
             ratio = math.sqrt(core / cores[-1])
             if ratio > smallest_ratio:
                 raise WakeNewtonError(f"core continuation stopped at r_c0 = {cores[-1]:.4g} m (target {target:.4g} m): "
-                                      f"a step to {core:.4g} m did not converge; {err}") from None
+                                      f"a step to {core:.4g} m did not converge{_slopes(steps)}; {err}") from None
             continue
+        slope = float(np.linalg.norm(current.pack(trial.geometry, trial.circulation, trial.near_wake_inflow)
+                                    - current.pack()) / (cores[-1] - core))
         current = trial
         cores.append(core)
         states.append((trial.geometry, trial.circulation, trial.near_wake_inflow))
         step = ContinuationStep(core_radius=core, newton_steps=len(history) - 1, start_residual=history[0],
-                                residual=history[-1], elapsed=time.perf_counter() - t0)
+                                residual=history[-1], elapsed=time.perf_counter() - t0, slope=slope)
         steps.append(step)
         if progress is not None:
             progress(step)
