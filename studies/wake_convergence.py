@@ -11,7 +11,7 @@ Pitt–Peters λ0, k_x = λ1c/λ0) and C_T. A wake that does not converge gets i
 failure in the last column.
 
     python studies/wake_convergence.py [--aircraft uh60a,bo105] [--mu 0.05,0.1,...]
-        [--grids 15:2:1,10:2:2] [--merging/--no-merging] [--continuation CHORDS]
+        [--grids 15:2:2,10:2:2] [--merging/--no-merging] [--continuation CHORDS]
         [--smoke] [--out DIR]
 
 ``--continuation 0.3``: solve each wake first with a 0.3-chord core and follow it down
@@ -211,7 +211,7 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--aircraft", default="uh60a", help="comma-separated built-in aircraft (default uh60a)")
     parser.add_argument("--mu", default="0.05,0.1,0.15,0.2,0.3,0.35", help="advance ratios")
-    parser.add_argument("--grids", default="15:2:1,10:2:2", help="dpsi:free:far, comma-separated")
+    parser.add_argument("--grids", default="15:2:2,10:2:2", help="dpsi:free:far, comma-separated")
     parser.add_argument("--merging", action=argparse.BooleanOptionalAction, default=True,
                         help="vortex merging (default on); --no-merging for the wake without it")
     parser.add_argument("--continuation", type=float, default=None, metavar="CHORDS",

@@ -43,8 +43,9 @@ the signature of a fold (saddle-node) at r_c0 = 0.07493 m, 0.2775 chord, and
 Newton fails at 0.0749 m. Pseudo-arclength continuation (Keller 1977; scratch,
 steps of 0.05–0.6 in the scaled unknowns) turns there and follows the branch back up
 to 0.330 chord, down to 0.326 and up past 0.36 chord: the periodic wakes of that
-branch do not reach the physical core. Whether a wake with the 0.1-chord core
-exists there on another branch is open.
+branch do not reach the physical core. The fold belongs to the wake with one far
+turn: with two far turns (2 + 2 on the same grid) the same case converges directly,
+in 32 s (λ0 0.0423 against Pitt–Peters' 0.0390).
 """
 
 from __future__ import annotations

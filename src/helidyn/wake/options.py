@@ -81,17 +81,26 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
     vortex–blade interaction core; the roll-up's peak elements are held at the trim's
     (`peak_hysteresis=1`); 300 relaxation iterations in the first pass, then
     pseudo-transient continuation on the periodic wake equations to |F|∞ < 1e-9
-    (`newton_method="continuation"`, at most 200 steps). `studies/wake_convergence.py` measures where it
-    converges: on the UH-60A at μ = 0.05, 0.1, 0.15, 0.2, 0.3 and 0.35 on the 15° grid with
-    two free turns (6–52 s on 2 cores), and on the 10° grid with two free turns at 0.05,
-    0.2, 0.3 and 0.35 (20–160 s); at 0.1 and 0.15 on the 10° grid the continuation does
-    not reach its tolerance in 200 steps. There, solving the wake with a thicker core
-    first and following it down to the physical one (`continuation_core`,
-    `helidyn.wake.continuation`) converges at μ = 0.15 on the 10° grid (from 0.3 chord,
-    51 minutes on 2 cores), slowly: each step's Newton takes 8–36 steps. It also
-    converges the Bo105 at μ = 0.1 on the 15° grid with two free turns (from 0.3 chord,
-    107 s), where the direct solve fails; at μ = 0.05 it stops at 0.28 chord (Newton
-    stalls at |F|∞ 2e-4 on ever shorter steps, 39 minutes).
+    (`newton_method="continuation"`, at most 200 steps).
+
+    `studies/wake_convergence.py` measures where it converges (2 cores):
+
+    * 15° grid, two free and two far-wake turns: both aircraft at μ = 0.05, 0.1, 0.15,
+      0.2, 0.3 and 0.35, the UH-60A in 25–116 s, the Bo105 in 21–417 s; not the UH-60A
+      at 80 kt (μ = 0.186: the continuation stalls at |F|∞ 0.09).
+    * With one far turn instead, the Bo105 fails at μ = 0.05 and 0.1: at 0.05 the
+      branch of wakes followed down from a 0.3-chord core folds at 0.2775 chord
+      (`helidyn.wake.continuation`). The short far wake, not the core, is at fault.
+    * 10° grid, 2 + 2 turns: the UH-60A at μ = 0.05, 0.2, 0.3 and 0.35 (20–160 s),
+      the Bo105 at 0.1, 0.15 and 0.35; the others do not settle (the pseudo-time
+      dynamics of the geometry wanders, with three far turns too).
+
+    Solving the wake with a thicker core first and following it down to the physical
+    one (`continuation_core`, `helidyn.wake.continuation`) converges the UH-60A at
+    μ = 0.15 on the 10° grid (from 0.3 chord, 51 minutes), the Bo105 at μ = 0.05 on
+    the 10° grid (from 0.3 chord, 307 s) and the UH-60A at 80 kt on the 15° grid with
+    one far turn (from 0.2 chord, 26 minutes). It is slow where each step's Newton
+    takes 8–36 steps.
 
     Parameters
     ----------
