@@ -136,6 +136,28 @@ def test_physical_core_wake_with_the_circulation_loop(uh60a_model, uh60a_trims):
 
 
 @pytest.mark.slow
+def test_bo105_low_speed_wake_converges_with_two_far_turns(bo105_model):
+    """Opt-in (about a minute). The Bo105 at μ = 0.05, `physical_core_wake_options` on the
+    15° grid with two free and two far turns: the wake converges directly (measured in
+    32 s), where with one far turn the branch from a thick core folds at 0.2775 chord
+    (`helidyn.wake.continuation`). Its inflow passes the checks of the test above:
+    λ0 within 15 % of Pitt–Peters' (measured +8 %), C_T within 10 % of the trim's."""
+    from helidyn import FlightCondition, trim
+    from helidyn.wake import physical_core_wake_options
+
+    model = bo105_model
+    tr = trim(model, FlightCondition(speed=0.05 * model.omega * model.rotor.radius))
+    options = physical_core_wake_options(model, dpsi_deg=15.0, free_turns=2, far_turns=2)
+    sol = solve_wake(model, tr, progress=False, **options)
+    assert sol.circulation_history[-1] == 0.0  # finished by the continuation
+    lam_pp = float(state_at(tr, 0.0)[0][model.layout.inflow_slice][0])
+    kin = blade_kinematics(model, tr, sol.psi)
+    ct = float(element_loads(model, kin.y, kin.u, kin.psi).thrust_coefficients[:, 0].mean())
+    assert abs(sol.inflow_harmonics[0] / lam_pp - 1.0) < 0.15
+    assert abs(sol.thrust_coefficient / ct - 1.0) < 0.1
+
+
+@pytest.mark.slow
 def test_merging_leaves_the_hover_wake_alone(uh60a_model, uh60a_trims):
     """Opt-in (about 30 s). In hover, 15° grid, the physical core, no two free vortices
     pass within their merging distance, and merging changes the wake's mean inflow and
