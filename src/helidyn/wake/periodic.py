@@ -80,17 +80,19 @@ def counted_gmres(operator, b, rtol: float, max_products: int):
     def callback(_):
         count[0] += 1
 
-    x, info = gmres(operator, b, rtol=rtol, atol=0.0, restart=min(max_products, 120), maxiter=max(1, max_products // 120),
-                    callback=callback, callback_type="pr_norm")
+    x, info = gmres(operator, b, rtol=rtol, atol=0.0, restart=min(max_products, 120),
+                    maxiter=max(1, max_products // 120), callback=callback, callback_type="pr_norm")
     if info < 0:
         raise WakeNewtonError(f"periodic wake: GMRES failed (info {info})")
     return x, count[0]
 
 
-def _outcome(history, max_steps: int) -> str:
-    """"stalled after n steps before" or "did not reach in n steps" (for the messages)."""
+def _outcome(history, max_steps: int, tolerance: float) -> str:
+    """How an iteration that did not converge ended, for the messages."""
     n = len(history) - 1
-    return f"stalled after {n} steps before reaching" if n < max_steps else f"did not reach in {max_steps} steps"
+    if n < max_steps:
+        return f"stalled after {n} steps, short of |F| < {tolerance:.1e}"
+    return f"did not reach |F| < {tolerance:.1e} in {max_steps} steps"
 
 
 @dataclass(frozen=True)
@@ -372,7 +374,7 @@ class PeriodicWake:
             return z + step * dz, f_new
 
         z, history = self._iterate(newton_step, tolerance, max_steps, stall_steps)
-        return self._finish(z, history, tolerance, f"Newton–Krylov {_outcome(history, max_steps)} |F| < {tolerance:.1e}; "
+        return self._finish(z, history, tolerance, f"Newton–Krylov {_outcome(history, max_steps, tolerance)}; "
                             f"|F| history {', '.join(f'{h:.1e}' for h in history)}")
 
     def _iterate(self, step, tolerance: float, max_steps: int, stall_steps: int | None = None):
@@ -429,8 +431,9 @@ class PeriodicWake:
             return z, f
 
         z, history = self._iterate(continuation_step, tolerance, max_steps, stall_steps)
-        return self._finish(z, history, tolerance, f"pseudo-transient continuation {_outcome(history, max_steps)} "
-                            f"|F| < {tolerance:.1e}; |F| last five {', '.join(f'{h:.1e}' for h in history[-5:])}")
+        outcome = _outcome(history, max_steps, tolerance)
+        return self._finish(z, history, tolerance, f"pseudo-transient continuation {outcome}; "
+                            f"|F| last five {', '.join(f'{h:.1e}' for h in history[-5:])}")
 
     # ------------------------------------------------------------------ tangent
     def _factored(self, z, central: bool):
