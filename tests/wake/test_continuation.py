@@ -78,10 +78,10 @@ def test_continuation_arguments_are_named():
             continue_in_core(periodic, 0.05, stall_steps=steps)
 
 
-def test_stall_test():
+def test_a_stalled_newton_history_is_recognised():
     """A Newton history is stalled when its last n residuals stay above half of the best
     one before them: the Bo105's at μ = 0.05 (0.28 chord, its first eleven residuals) is
-    stalled over 10; a history halving every 10 steps, one with fewer than n + 1 entries,
+    stalled over 10; a history that halves in 9.5 steps, one with fewer than n + 1 entries,
     or the test switched off (None) are not."""
     bo105 = [2.5e-4, 2.7e-4, 2.2e-4, 2.2e-4, 3.5e-4, 2.2e-4, 2.1e-4, 2.3e-4, 2.2e-4, 2.1e-4, 2.1e-4]
     assert stalled(bo105, 10)
