@@ -9,6 +9,7 @@ import math
 import tomllib
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -124,6 +125,7 @@ def test_mutated_bo105(doc):
     _check(doc)
 
 
+@pytest.mark.slow  # opt-in (8 s on 2 cores): test_mutated_bo105 runs the same checks by default
 @SETTINGS
 @given(mutated("uh60a"))
 def test_mutated_uh60a(doc):

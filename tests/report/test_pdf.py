@@ -70,8 +70,10 @@ def _check_page(fig):
     assert small_type(fig) == []
 
 
+@pytest.mark.slow
 def test_wake_linear_page_is_drawn_within_the_page():
-    """The free-wake page as pictures (eigenvalue map, Bode plots, off-axis bars), on
+    """Opt-in (3 s on 2 cores; the report command draws this page). The free-wake page
+    as pictures (eigenvalue map, Bode plots, off-axis bars), on
     made-up two-state models: nothing outside the page, no type below 7 pt."""
     from types import SimpleNamespace
 
@@ -153,8 +155,10 @@ def test_inflow_models_page_is_drawn_within_the_page():
     assert "the wake did not converge" in fig.axes[0].texts[0].get_text()
     plt.close("all")
 
+@pytest.mark.slow
 def test_loop_shaping_pages_are_drawn_within_the_page():
-    """The loop-shaping pages on made-up designs: singular values and steps, the
+    """Opt-in (13 s on 2 cores; the report command draws these pages). The loop-shaping
+    pages on made-up designs: singular values and steps, the
     margins table, b_PK against the ν-gap; nothing outside the page, no small type."""
     from types import SimpleNamespace
 

@@ -210,9 +210,11 @@ FF_LOOP = dict(dpsi=D15, turns=3, relaxation=0.25, circulation_relaxation=0.5, i
                element_core_radius=CHORD, peak_hysteresis=1.0, max_iterations=500, progress=False)
 
 
-#: μ = 0.2 opt-in (14 s on 2 cores): `test_newton_krylov_finishes_the_wake_where_the_relaxation_stalls`
-#: covers the circulation loop at μ = 0.19 in the default suite.
-@pytest.mark.parametrize("mu", [0.1, pytest.param(0.2, marks=pytest.mark.slow)])
+#: Opt-in (7 s at μ = 0.1, 14 s at 0.2 on 2 cores):
+#: `test_newton_krylov_finishes_the_wake_where_the_relaxation_stalls` covers the
+#: circulation loop at μ = 0.19 in the default suite.
+@pytest.mark.slow
+@pytest.mark.parametrize("mu", [0.1, 0.2])
 def test_forward_flight_circulation_loop(ff_model, ff_trim, mu):
     """μ = 0.1 and 0.2 (41 and 82 kt) with the circulation loop on (settings `FF_LOOP`).
 
