@@ -56,6 +56,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .._checks import count
 from .periodic import PeriodicWake, WakeNewtonError
 
 __all__ = ["ContinuationStep", "continue_in_core"]
@@ -158,8 +159,8 @@ def continue_in_core(periodic: PeriodicWake, target: float, *, first_ratio: floa
     for name, value in (("first_ratio", first_ratio), ("smallest_ratio", smallest_ratio)):
         if not 0.0 < value < 1.0:
             raise ValueError(f"{name} must be in (0, 1); got {value!r}")
-    if stall_steps is not None and not (isinstance(stall_steps, int) and stall_steps >= 1):
-        raise ValueError(f"stall_steps must be a positive integer or None; got {stall_steps!r}")
+    if stall_steps is not None:
+        count("stall_steps", stall_steps, 1, type_error=ValueError)
     cores = [start]
     states = [(periodic.geometry, periodic.circulation, periodic.near_wake_inflow)]
     ratio, steps, current = float(first_ratio), [], periodic

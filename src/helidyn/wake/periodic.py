@@ -45,6 +45,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.sparse.linalg import LinearOperator, gmres
 
+from .._checks import count
 from ..errors import HelidynError
 from .problem import WakeProblem
 from .relaxation import sweep
@@ -354,8 +355,8 @@ class PeriodicWake:
         WakeNewtonError
             If the residual does not fall below `tolerance` in `max_steps` (or it stalls).
         """
-        if stall_steps is not None and not (isinstance(stall_steps, int) and stall_steps >= 1):
-            raise ValueError(f"stall_steps must be a positive integer or None; got {stall_steps!r}")
+        if stall_steps is not None:
+            count("stall_steps", stall_steps, 1, type_error=ValueError)
         if method not in ("newton", "continuation"):
             raise ValueError(f"method must be 'newton' or 'continuation'; got {method!r}")
         if method == "continuation":
