@@ -185,8 +185,11 @@ def test_physical_core_wake_options(uh60a_model):
 
 
 def test_core_radii_are_checked(uh60a_model, uh60a_trims):
-    """`solve_wake` names a core radius that is not positive before any work."""
+    """`solve_wake` names a core radius that is not positive, or an unknown far-wake
+    closure, before any work."""
     with pytest.raises(ValueError, match="near_wake_core_radius"):
         solve_wake(uh60a_model, uh60a_trims[80], near_wake_core_radius=-0.1, progress=False)
     with pytest.raises(ValueError, match="initial_core_radius"):
         solve_wake(uh60a_model, uh60a_trims[80], initial_core_radius=0.0, progress=False)
+    with pytest.raises(ValueError, match="far_wake_velocity must be 'trailer' or 'tip'"):
+        solve_wake(uh60a_model, uh60a_trims[80], far_wake_velocity="root", progress=False)

@@ -89,3 +89,27 @@ def test_divergence_raises_not_nan():
     bad[3, 0, 5] = np.nan
     with pytest.raises(WakeConvergenceError, match="non-finite"):
         relax_wake(s, bad, max_iterations=3)
+
+
+def test_far_wake_velocity_per_trailer_or_the_tips():
+    """Tip (16 m²/s at R) and root (−16 m²/s at 0.3 R) vortices in hover: the far wake
+    convects with the azimuth mean of the fluid velocity at the last free node, each
+    trailer's with its own ("trailer") or both with the tip vortex's ("tip"); the free
+    nodes are the same either way. The root's own end velocity differs from the tip's
+    (the closures are not the same field)."""
+    from dataclasses import replace
+
+    s = _system(gamma=16.0)
+    psi = s.grid.psi
+    root = np.stack([0.3 * R * np.cos(psi), 0.3 * R * np.sin(psi), 0.0 * psi], axis=-1)[:, None, :]
+    s = replace(s, release=np.concatenate([s.release, root], axis=1),
+                gamma=np.concatenate([s.gamma, -s.gamma], axis=1))
+    geometry = rigid_helix(s, 10.0)
+    nf = s.grid.n_free
+    own = s.node_velocity(geometry)
+    tip = replace(s, far_wake_velocity="tip").node_velocity(geometry)
+    np.testing.assert_array_equal(own[:, :, :nf], tip[:, :, :nf])
+    for t in range(2):
+        np.testing.assert_allclose(own[:, t, nf:], np.broadcast_to(own[:, t, nf - 1].mean(axis=0), own[:, t, nf:].shape))
+        np.testing.assert_allclose(tip[:, t, nf:], np.broadcast_to(own[:, 0, nf - 1].mean(axis=0), tip[:, t, nf:].shape))
+    assert np.max(np.abs(own[:, 1, nf - 1].mean(axis=0) - own[:, 0, nf - 1].mean(axis=0))) > 0.1  # [m/s]

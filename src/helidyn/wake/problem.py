@@ -59,7 +59,8 @@ class WakeProblem:
         Steps of wake age of the near-wake sheet (0: none).
     inflow_harmonics : int or None
         Azimuthal harmonics of the wake inflow kept in the blade loads.
-    peak_hysteresis, rollup_station, root_vortex, bound_vortex, viscosity, kernel, vortex_merging
+    peak_hysteresis, rollup_station, root_vortex, bound_vortex, viscosity, kernel, vortex_merging,
+    far_wake_velocity
         As for `helidyn.solve_wake`.
     near_wake_core_radius : float or None
         Core radius of the near-wake sheet's trailers [m]; None: `initial_core_radius`.
@@ -81,6 +82,7 @@ class WakeProblem:
     kernel: str = "fast"
     vortex_merging: bool = False
     near_wake_core_radius: float | None = None
+    far_wake_velocity: str = "trailer"
 
     @classmethod
     def build(cls, model, kinematics: BladeKinematics, *, dpsi: float, turns: int, far_turns: int,
@@ -107,7 +109,8 @@ class WakeProblem:
                 "root_vortex", "bound_vortex", "viscosity", "kernel")
         return cls.build(model, kinematics, **{k: options[k] for k in keys},
                          vortex_merging=bool(options.get("vortex_merging", False)),
-                         near_wake_core_radius=options.get("near_wake_core_radius"))
+                         near_wake_core_radius=options.get("near_wake_core_radius"),
+                         far_wake_velocity=options.get("far_wake_velocity", "trailer"))
 
     def with_kinematics(self, kinematics: BladeKinematics) -> "WakeProblem":
         """The same problem for other blade kinematics (a perturbed trim)."""
@@ -175,7 +178,8 @@ class WakeProblem:
         system = WakeSystem(grid=grid, omega=Om, radius=R, release=release, gamma=gam, core_initial=rc0,
                             free_stream=kin.free_stream, rates=kin.rates, blade_segments=node_set,
                             element_segments=elem_set, near_ages=self.near_ages, viscosity=self.viscosity,
-                            kernel=self.kernel, element_core=self.element_core_radius, merging=self.vortex_merging)
+                            kernel=self.kernel, element_core=self.element_core_radius, merging=self.vortex_merging,
+                            far_wake_velocity=self.far_wake_velocity)
         return system, peak
 
     def element_inflow(self, system: WakeSystem, geometry: np.ndarray):

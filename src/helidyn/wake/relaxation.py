@@ -27,7 +27,9 @@ Iteration n (pseudo-implicit predictor–corrector):
 converged when RMS(rⁿ − rⁿ⁻¹)/R < tolerance (1e-4), the RMS over all nodes of the
 reference blade. Periodicity in ψ closes the grid (index j − 1 of j = 0 is n_ψ − 1).
 The far wake (`WakeGrid.far_turns`) convects with the azimuth-mean fluid velocity of
-the last free node, plus the body-rate term −ω × r at its own nodes.
+the last free node, plus the body-rate term −ω × r at its own nodes: each trailer's
+with its own (`far_wake_velocity="trailer"`), or all of them with the tip vortex's
+(`"tip"`, the far wake convected as one body; see `WakeSystem`).
 """
 
 from __future__ import annotations
@@ -107,6 +109,15 @@ class WakeSystem:
     merging : bool
         The free-vortex nodes see the other free vortices through the merging core
         of the pair (`helidyn.wake.merging`); False: through each segment's own core.
+    far_wake_velocity : {"trailer", "tip"}
+        The velocity the far wake convects with: the azimuth mean of the fluid
+        velocity at the last free node of its own trailer ("trailer"), or of the tip
+        vortex's for every trailer ("tip": the far wake convects as one body and the
+        root vortex's far wake keeps its place inside the tip vortices'). The two
+        are the same without a root vortex. Measured on the UH-60A at 80 kt (15°
+        grid, 2 free + 2 far turns, physical core): with "trailer" the root vortex's
+        far wake carries the residual (its z at the far end, |F|∞ 0.09) and the
+        periodic solve stalls; with "tip" it converges.
     """
 
     grid: WakeGrid
@@ -124,6 +135,7 @@ class WakeSystem:
     kernel: str = "fast"
     element_core: float | None = None
     merging: bool = False
+    far_wake_velocity: str = "trailer"
 
     @property
     def n_trailers(self) -> int:
@@ -223,14 +235,16 @@ class WakeSystem:
     def node_velocity(self, geometry: np.ndarray) -> np.ndarray:
         """V at every node, shape (n_ψ, n_tr, n_ζ, 3): free stream − ω × r + induced;
         the far wake convects with the fluid velocity of the last free node averaged
-        over the azimuths (per trailer), plus the body-rate term at its own nodes."""
+        over the azimuths (per trailer, or the tip vortex's for all: see
+        `far_wake_velocity`), plus the body-rate term at its own nodes."""
         nf = self.grid.n_free
         n_psi, ntr = geometry.shape[:2]
         free = geometry[:, :, :nf].reshape(n_psi, -1, 3)
         v = (self.induced(geometry, free, nodes=True) + self.free_stream).reshape(n_psi, ntr, nf, 3)
         out = np.empty_like(geometry)
         out[:, :, :nf] = v
-        out[:, :, nf:] = v[:, :, nf - 1 : nf].mean(axis=0)  # far wake: the mean end velocity of the fluid
+        end = v[:, :, nf - 1 : nf] if self.far_wake_velocity == "trailer" else v[:, :1, nf - 1 : nf]
+        out[:, :, nf:] = end.mean(axis=0)  # far wake: the mean end velocity of the fluid
         return out - np.cross(self.rates, geometry)  # and the rotating axes everywhere
 
     def march(self, vbar: np.ndarray) -> np.ndarray:

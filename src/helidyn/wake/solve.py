@@ -127,6 +127,7 @@ def solve_wake(
     warm_start: WakeSolution | None = None,
     kernel: str = "fast",
     vortex_merging: bool = False,
+    far_wake_velocity: str = "trailer",
     newton: bool = False,
     newton_start: float = 0.05,
     newton_tolerance: float = 1e-9,
@@ -243,6 +244,11 @@ def solve_wake(
         without. It lets the periodic wake with the physical core converge in forward
         flight where tip vortices of successive blades pass closer than they could
         without merging (see the module notes of `helidyn.wake.merging`).
+    far_wake_velocity : {"trailer", "tip"}
+        The far wake of each trailer convects with the azimuth-mean fluid velocity at
+        its own last free node ("trailer"), or every trailer's with the tip vortex's
+        ("tip": the far wake moves as one body; `helidyn.wake.WakeSystem`). Same
+        without a root vortex.
     newton : bool
         Finish with Newton–Krylov on both loops at once (`helidyn.wake.periodic`): once
         a circulation pass's geometry is relaxed and its bound-circulation change is
@@ -309,6 +315,8 @@ def solve_wake(
                             ("core_continuation", core_continuation)))
     if core_continuation is not None and not newton:
         raise ValueError("core_continuation needs newton=True (each step is a Newton–Krylov solve)")
+    if far_wake_velocity not in ("trailer", "tip"):
+        raise ValueError(f"far_wake_velocity must be 'trailer' or 'tip'; got {far_wake_velocity!r}")
     if newton_method not in ("newton", "continuation"):
         raise ValueError(f"newton_method must be 'newton' or 'continuation'; got {newton_method!r}")
     if newton_steps is not None:
@@ -331,7 +339,7 @@ def solve_wake(
                                 near_wake=near_wake, inflow_harmonics=inflow_harmonics,
                                 peak_hysteresis=peak_hysteresis, rollup_station=rollup_station,
                                 root_vortex=root_vortex, bound_vortex=bound_vortex, viscosity=viscosity,
-                                kernel=kernel, vortex_merging=bool(vortex_merging),
+                                kernel=kernel, vortex_merging=bool(vortex_merging), far_wake_velocity=far_wake_velocity,
                                 near_wake_core_radius=None if near_wake_core_radius is None else float(near_wake_core_radius))
     n_psi = grid.n_psi
     blade_idx = problem.blade_index
@@ -369,7 +377,7 @@ def solve_wake(
                    bound_core_radius=rcb, near_wake=near_wake, rollup_station=rollup_station, root_vortex=root_vortex,
                    circulation_loop=circulation_loop, circulation_tolerance=circulation_tolerance,
                    circulation_relaxation=circulation_relaxation, kernel=kernel, vortex_merging=bool(vortex_merging),
-                   near_wake_core_radius=problem.near_wake_core_radius,
+                   far_wake_velocity=far_wake_velocity, near_wake_core_radius=problem.near_wake_core_radius,
                    element_core_radius=rce, inflow_harmonics=inflow_harmonics, peak_hysteresis=peak_hysteresis,
                    newton=newton, newton_start=newton_start, newton_tolerance=newton_tolerance,
                    newton_method=newton_method, newton_steps=newton_steps,
