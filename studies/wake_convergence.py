@@ -12,10 +12,11 @@ failure in the last column.
 
     python studies/wake_convergence.py [--aircraft uh60a,bo105] [--mu 0.05,0.1,...]
         [--grids 15:2:2,10:2:2] [--merging/--no-merging] [--continuation CHORDS]
-        [--smoke] [--out DIR]
+        [--far-wake tip|trailer] [--smoke] [--out DIR]
 
 ``--continuation 0.3``: solve each wake first with a 0.3-chord core and follow it down
-to the physical core (`helidyn.wake.continuation`).
+to the physical core (`helidyn.wake.continuation`). ``--far-wake trailer``: each
+trailer's far wake convected with its own end velocity instead of the tip vortex's.
 
 A grid is Δψ[deg]:free turns:far turns. Writes wake_convergence.csv and
 wake_convergence.pdf (the table; the relaxation's RMS histories; λ0 over Pitt–Peters'
@@ -43,7 +44,7 @@ from helidyn.trim import state_at
 from helidyn.wake import PeriodicWake, WakeConvergenceError, physical_core_wake_options, solve_wake
 from helidyn.wake.circulation import blade_kinematics
 
-COLUMNS = ("aircraft", "mu", "dpsi_deg", "free_turns", "far_turns", "merging", "continuation_chords",
+COLUMNS = ("aircraft", "mu", "dpsi_deg", "free_turns", "far_turns", "merging", "far_wake", "continuation_chords",
            "relaxation_iterations",
            "relaxation_rms", "rms", "circulation_change", "time_s", "lambda0", "lambda0_pp",
            "kx", "kx_drees", "ct", "failure")
@@ -84,15 +85,17 @@ def drees_kx(mu: float, lam: float) -> float:
     return 4.0 / 3.0 * (1.0 - math.cos(chi) - 1.8 * mu**2) / math.sin(chi)
 
 
-def run_case(model, trim_result, mu, grid, merging: bool, continuation: float | None = None) -> dict:
+def run_case(model, trim_result, mu, grid, merging: bool, continuation: float | None = None,
+             far_wake: str = "tip") -> dict:
     """One row of the table (see the module notes); `continuation` the start core
-    [chords] of a core continuation, or None."""
+    [chords] of a core continuation, or None; `far_wake` the far-wake closure
+    (`physical_core_wake_options`' `far_wake_velocity`)."""
     dpsi, free, far = grid
     options = physical_core_wake_options(model, dpsi_deg=dpsi, free_turns=free, far_turns=far,
-                                         continuation_core=continuation)
+                                         continuation_core=continuation, far_wake_velocity=far_wake)
     options["vortex_merging"] = merging
     row = dict(aircraft=model.aircraft.name, mu=mu, dpsi_deg=dpsi, free_turns=free, far_turns=far, merging=merging,
-               continuation_chords="" if continuation is None else continuation)
+               far_wake=far_wake, continuation_chords="" if continuation is None else continuation)
     t0 = time.perf_counter()
     try:
         sol = solve_wake(model, trim_result, progress=False, **options)
@@ -126,6 +129,13 @@ def _line(row: dict) -> str:
         return head + f"  NOT CONVERGED: {row['failure'][:240]}"
     return (head + f"  RMS {f('rms', '.1e')} dGamma {f('circulation_change', '.1e')}  lambda0 {f('lambda0', '.4f')} "
             f"(PP {f('lambda0_pp', '.4f')})  kx {f('kx', '.2f')}  CT {f('ct', '.5f')}")
+
+
+def _far_wake_text(row: dict) -> str:
+    """How the row's far wake convects, in words."""
+    if row.get("far_wake") == "trailer":
+        return "each trailer's own end velocity"
+    return "the tip vortex's end velocity"
 
 
 def _start(row: dict) -> str:
@@ -162,6 +172,7 @@ def figures(rows: list[dict]) -> list:
     lines = table_lines(rows) + [
         "",
         "grid: dpsi, free + far-wake turns. from: the start core of a core continuation (chords), '-' for none.",
+        "far wake: convected with " + ", ".join(sorted({_far_wake_text(r) for r in rows})) + ".",
         "relax, its RMS: relaxation iterations before the pseudo-transient continuation and their last",
         "RMS(dr)/R. RMS, dGamma: the converged wake's RMS(dr)/R of one predictor-corrector pass and",
         "largest relative change of the bound circulation, evaluated afresh.",
@@ -216,6 +227,8 @@ def main(argv=None) -> int:
                         help="vortex merging (default on); --no-merging for the wake without it")
     parser.add_argument("--continuation", type=float, default=None, metavar="CHORDS",
                         help="start core of a core continuation [chords] (default none)")
+    parser.add_argument("--far-wake", choices=("tip", "trailer"), default="tip",
+                        help="far wake convected with the tip vortex's end velocity (default) or each trailer's own")
     parser.add_argument("--smoke", action="store_true", help="one case (UH-60A, mu 0.2, 15 deg, 1 free turn)")
     parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[1] / "reports")
     args = parser.parse_args(argv)
@@ -238,7 +251,7 @@ def main(argv=None) -> int:
         for mu in mus:
             tr = trim(model, FlightCondition(speed=mu * model.omega * model.rotor.radius))
             for grid in grids:
-                row = run_case(model, tr, mu, grid, args.merging, args.continuation)
+                row = run_case(model, tr, mu, grid, args.merging, args.continuation, args.far_wake)
                 print(_line(row), flush=True)
                 rows.append(row)
     path = args.out / "wake_convergence.csv"

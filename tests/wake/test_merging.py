@@ -11,7 +11,7 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 from helidyn.trim import state_at
-from helidyn.wake import solve_wake
+from helidyn.wake import physical_core_wake_options, solve_wake
 from helidyn.wake.circulation import blade_kinematics, bound_circulation, element_loads
 from helidyn.wake.geometry import core_radius
 from helidyn.wake.merging import (CRITICAL_CORE_RATIO, LAMB_OSEEN_PEAK_RADIUS, LINE_KEY, MERGING_FACTOR,
@@ -137,13 +137,13 @@ def test_physical_core_wake_with_the_circulation_loop(uh60a_model, uh60a_trims):
 
 @pytest.mark.slow
 def test_bo105_low_speed_wake_converges_with_two_far_turns(bo105_model):
-    """Opt-in (about a minute). The Bo105 at μ = 0.05, `physical_core_wake_options` on the
+    """Opt-in (about 20 s). The Bo105 at μ = 0.05, `physical_core_wake_options` on the
     15° grid with two free and two far turns: the wake converges directly (measured in
-    32 s), where with one far turn the branch from a thick core folds at 0.2775 chord
+    8 s; 32 s with each trailer's far wake on its own end velocity), where with one
+    far turn the branch from a thick core folds at 0.2775 chord
     (`helidyn.wake.continuation`). Its inflow passes the checks of the test above:
     λ0 within 15 % of Pitt–Peters' (measured +8 %), C_T within 10 % of the trim's."""
     from helidyn import FlightCondition, trim
-    from helidyn.wake import physical_core_wake_options
 
     model = bo105_model
     tr = trim(model, FlightCondition(speed=0.05 * model.omega * model.rotor.radius))
@@ -153,6 +153,27 @@ def test_bo105_low_speed_wake_converges_with_two_far_turns(bo105_model):
     lam_pp = float(state_at(tr, 0.0)[0][model.layout.inflow_slice][0])
     kin = blade_kinematics(model, tr, sol.psi)
     ct = float(element_loads(model, kin.y, kin.u, kin.psi).thrust_coefficients[:, 0].mean())
+    assert abs(sol.inflow_harmonics[0] / lam_pp - 1.0) < 0.15
+    assert abs(sol.thrust_coefficient / ct - 1.0) < 0.1
+
+
+@pytest.mark.slow
+def test_uh60a_80_kt_wake_with_two_free_turns_converges(uh60a_model, uh60a_trims):
+    """Opt-in (about 80 s). The UH-60A at 80 kt (μ = 0.186), `physical_core_wake_options`
+    on the 15° grid with two free and two far turns: with the far wake convected with
+    the tip vortex's end velocity it converges (|F|∞ < 1e-9, measured in 73 s), where
+    each trailer's own end velocity leaves the root vortex's far wake wandering and
+    the continuation stalls at |F|∞ 0.09. Its inflow passes the checks above: λ0
+    within 15 % of Pitt–Peters' (measured −1 %), C_T within 10 % of the trim's."""
+    tr = uh60a_trims[80]
+    options = physical_core_wake_options(uh60a_model, dpsi_deg=15.0, free_turns=2, far_turns=2)
+    sol = solve_wake(uh60a_model, tr, progress=False, **options)
+    assert sol.circulation_history[-1] == 0.0  # finished by the continuation
+    assert sol.options["far_wake_velocity"] == "tip"
+    lam_pp = float(state_at(tr, 0.0)[0][uh60a_model.layout.inflow_slice][0])
+    kin = blade_kinematics(uh60a_model, tr, sol.psi)
+    ct = float(element_loads(uh60a_model, kin.y, kin.u, kin.psi).thrust_coefficients[:, 0].mean())
+    assert sol.inflow_harmonics[2] / sol.inflow_harmonics[0] > 0.0
     assert abs(sol.inflow_harmonics[0] / lam_pp - 1.0) < 0.15
     assert abs(sol.thrust_coefficient / ct - 1.0) < 0.1
 
@@ -171,17 +192,19 @@ def test_merging_leaves_the_hover_wake_alone(uh60a_model, uh60a_trims):
 
 def test_physical_core_wake_options(uh60a_model):
     """The settings: merging on, the solver's physical core left in place, the turns
-    counted as free plus far; bad grids named."""
-    from helidyn.wake import physical_core_wake_options
-
+    counted as free plus far, the far wake convected with the tip vortex; bad grids
+    and an unknown far-wake closure named."""
     opts = physical_core_wake_options(uh60a_model, dpsi_deg=15.0, free_turns=2, far_turns=1)
     assert opts["vortex_merging"] and "initial_core_radius" not in opts
+    assert opts["far_wake_velocity"] == "tip"
     assert (opts["turns"], opts["far_turns"]) == (3, 1)
     assert opts["dpsi"] == pytest.approx(math.radians(15.0))
     with pytest.raises(ValueError, match="dpsi_deg"):
         physical_core_wake_options(uh60a_model, dpsi_deg=-10.0)
     with pytest.raises(ValueError, match="free_turns"):
         physical_core_wake_options(uh60a_model, free_turns=0)
+    with pytest.raises(ValueError, match="far_wake_velocity"):
+        physical_core_wake_options(uh60a_model, far_wake_velocity="mean")
 
 
 def test_core_radii_are_checked(uh60a_model, uh60a_trims):

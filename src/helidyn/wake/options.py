@@ -71,7 +71,8 @@ def forward_flight_wake_options(model, *, fine: bool = False, core: float | None
 
 
 def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int = 2, far_turns: int = 2,
-                               continuation_core: float | None = None) -> dict:
+                               continuation_core: float | None = None, far_wake_velocity: str = "tip",
+                               coarse_dpsi_deg: float | None = 15.0) -> dict:
     """Forward-flight free-wake settings with the physical core and vortex merging.
 
     The free vortices keep `solve_wake`'s physical core (Vatistas n = 2, 0.1 chord,
@@ -113,6 +114,13 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
     continuation_core : float, optional
         Solve first with this r_c0 [chords] (above 0.1) and continue down to the
         physical core (`solve_wake`'s `core_continuation`).
+    far_wake_velocity : {"tip", "trailer"}
+        The far wake of every trailer convected with the tip vortex's end velocity
+        (default), or each with its own (`solve_wake`).
+    coarse_dpsi_deg : float or None
+        On a grid finer than this Δψ [deg], solve the wake on it first and start from
+        that wake interpolated (`solve_wake`'s `coarse_dpsi`, grid sequencing); None:
+        from the helix. Not with `continuation_core`.
 
     Returns
     -------
@@ -126,12 +134,18 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
     count("far_turns", far_turns, 0)
     if continuation_core is not None:
         positive("continuation_core", continuation_core, unit=" [chords]")
+    if far_wake_velocity not in ("tip", "trailer"):
+        raise ValueError(f"far_wake_velocity must be 'tip' or 'trailer'; got {far_wake_velocity!r}")
+    if coarse_dpsi_deg is not None:
+        positive("coarse_dpsi_deg", coarse_dpsi_deg, unit=" [deg]")
+    sequenced = coarse_dpsi_deg is not None and float(coarse_dpsi_deg) > float(dpsi_deg) and continuation_core is None
     chord = float(np.mean(model.rotor.chord))
     return {"dpsi": math.radians(float(dpsi_deg)), "turns": int(free_turns) + int(far_turns),
-            "far_turns": int(far_turns), "vortex_merging": True, "near_wake_core_radius": 0.5 * chord,
+            "far_turns": int(far_turns), "far_wake_velocity": far_wake_velocity,
+            "vortex_merging": True, "near_wake_core_radius": 0.5 * chord,
             "element_core_radius": chord, "peak_hysteresis": 1.0, "relaxation": 0.25, "circulation_relaxation": 0.5,
             "max_iterations": 300, "newton": True, "newton_method": "continuation", "newton_start": 1.0,
-            "newton_steps": 200,
+            "newton_steps": 200, "coarse_dpsi": math.radians(float(coarse_dpsi_deg)) if sequenced else None,
             "core_continuation": None if continuation_core is None else float(continuation_core) * chord}
 
 

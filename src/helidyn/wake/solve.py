@@ -65,6 +65,7 @@ from .geometry import KINEMATIC_VISCOSITY, core_radius, make_grid
 from .periodic import PeriodicWake, WakeNewtonError
 from .problem import WakeProblem
 from .relaxation import WakeConvergenceError, relax_wake, rigid_helix
+from .sequencing import interpolate_wake
 from .solution import WakeSolution, fit_linear_inflow
 
 __all__ = ["solve_wake"]
@@ -134,6 +135,7 @@ def solve_wake(
     newton_method: str = "newton",
     newton_steps: int | None = None,
     core_continuation: float | None = None,
+    coarse_dpsi: float | None = None,
     progress: bool = True,
 ) -> WakeSolution:
     """Free-vortex wake of a trimmed rotor and the inflow it induces.
@@ -227,8 +229,10 @@ def solve_wake(
         Body rates (p, q, r) [rad/s] imposed on the wake (maneuver term −ω × r),
         instead of the trim's; the blade aerodynamics keep the trim's state.
     warm_start : WakeSolution, optional
-        The wake of a nearby trim on the same grid (blades, Δψ, turns, root vortex):
-        its vortex geometry starts the relaxation instead of the rigid helix and, with
+        The wake of a nearby trim on the same grid (blades, Δψ, turns, root vortex),
+        or on another Δψ with the same blades, turns and vortices (interpolated,
+        `helidyn.wake.sequencing`): its vortex geometry starts the relaxation instead
+        of the rigid helix and, with
         the circulation loop on, its bound circulation starts the loop instead of this
         trim's (`trim_with_wake` in hover). In forward flight it can keep the trim loop
         from settling: the previous wake's blade–vortex-driven circulation peaks feed
@@ -289,6 +293,13 @@ def solve_wake(
         `newton`). It converges the physical core where the periodic equations'
         pseudo-time dynamics does not settle (the 10° grid at the advance ratios of the
         blade–vortex passages).
+    coarse_dpsi : float, optional
+        Grid sequencing (`helidyn.wake.sequencing`): solve the wake first on the
+        coarser grid Δψ = `coarse_dpsi` [rad] with the same settings, interpolate it to
+        this grid, relax it once and finish with the periodic solve (needs `newton`,
+        not with `core_continuation`; not used with a `warm_start`). It converges the physical core on the 10° grid
+        where the continuation from the helix wanders (UH-60A, μ = 0.15, from 15°:
+        155 s in all).
     progress : bool
         Show progress bars (tqdm).
 
@@ -305,6 +316,7 @@ def solve_wake(
         If `model` or `trim_result` is of the wrong type, or a count or tolerance is
         out of its range (the message names it).
     """
+    settings = {k: v for k, v in locals().items() if k not in ("model", "trim_result")}  # for a coarse-grid solve
     _check_arguments(model, trim_result, dpsi=dpsi, turns=turns, wake_tolerance=wake_tolerance, far_turns=far_turns,
                      extension_turns=extension_turns, relaxation=relaxation, max_iterations=max_iterations,
                      circulation_tolerance=circulation_tolerance, circulation_relaxation=circulation_relaxation,
@@ -315,6 +327,8 @@ def solve_wake(
                             ("core_continuation", core_continuation)))
     if core_continuation is not None and not newton:
         raise ValueError("core_continuation needs newton=True (each step is a Newton–Krylov solve)")
+    if coarse_dpsi is not None:
+        _check_coarse_grid(coarse_dpsi, dpsi, newton, core_continuation)
     if far_wake_velocity not in ("trailer", "tip"):
         raise ValueError(f"far_wake_velocity must be 'trailer' or 'tip'; got {far_wake_velocity!r}")
     if newton_method not in ("newton", "continuation"):
@@ -325,6 +339,9 @@ def solve_wake(
         count("newton_steps", newton_steps, 1)
     continuation = bool(newton) and newton_method == "continuation"
     t0 = time.perf_counter()
+    sequenced = coarse_dpsi is not None and warm_start is None
+    if sequenced:
+        warm_start, max_iterations = _coarse_wake(model, trim_result, settings), 1
     rm = model.rotor
     R, Om, nb = rm.radius, rm.omega, rm.n_blades
     if isinstance(inflow_harmonics, str):
@@ -339,7 +356,8 @@ def solve_wake(
                                 near_wake=near_wake, inflow_harmonics=inflow_harmonics,
                                 peak_hysteresis=peak_hysteresis, rollup_station=rollup_station,
                                 root_vortex=root_vortex, bound_vortex=bound_vortex, viscosity=viscosity,
-                                kernel=kernel, vortex_merging=bool(vortex_merging), far_wake_velocity=far_wake_velocity,
+                                kernel=kernel, vortex_merging=bool(vortex_merging),
+                                far_wake_velocity=far_wake_velocity,
                                 near_wake_core_radius=None if near_wake_core_radius is None else float(near_wake_core_radius))
     n_psi = grid.n_psi
     blade_idx = problem.blade_index
@@ -382,6 +400,7 @@ def solve_wake(
                    newton=newton, newton_start=newton_start, newton_tolerance=newton_tolerance,
                    newton_method=newton_method, newton_steps=newton_steps,
                    core_continuation=None if core_continuation is None else float(core_continuation),
+                   coarse_dpsi=float(coarse_dpsi) if sequenced else None,
                    rates=None if rates is None else tuple(float(r) for r in rates))
     bar = None
     if progress:
@@ -504,11 +523,37 @@ def solve_wake(
     )
 
 
+def _check_coarse_grid(coarse_dpsi, dpsi: float, newton: bool, core_continuation) -> None:
+    """`coarse_dpsi` a Δψ [rad] coarser than `dpsi`, the periodic solve on and no core
+    continuation."""
+    from .._checks import positive
+
+    positive("coarse_dpsi", coarse_dpsi, unit=" [rad]")
+    if not coarse_dpsi > dpsi:
+        raise ValueError(f"coarse_dpsi must be coarser than dpsi ({dpsi:g} rad); got {coarse_dpsi!r}")
+    if not newton:
+        raise ValueError("coarse_dpsi needs newton=True (the interpolated wake is finished by the periodic solve)")
+    if core_continuation is not None:
+        raise ValueError("coarse_dpsi and core_continuation exclude each other (two ways to start the same solve)")
+
+
+def _coarse_wake(model, trim_result, settings: dict) -> WakeSolution:
+    """The wake of `solve_wake`'s `settings` solved on the grid Δψ = coarse_dpsi."""
+    coarse = settings["coarse_dpsi"]
+    try:
+        return solve_wake(model, trim_result, **(settings | {"dpsi": coarse, "coarse_dpsi": None}))
+    except WakeConvergenceError as err:
+        raise WakeConvergenceError(f"coarse grid (dpsi {math.degrees(coarse):g} deg): {err}", err.rms_history) from None
+
+
 def _warm_start(ws, grid, root_vortex: bool, circulation_shape) -> tuple[np.ndarray, np.ndarray]:
     """The reference blade's vortex nodes of the wake `ws`, shape (n_ψ, n_tr, n_ζ, 3),
-    and its bound circulation, shape (n_ψ, n_a), checked to fit `grid`."""
+    and its bound circulation, shape (n_ψ, n_a), checked to fit `grid`; a wake on
+    another Δψ is interpolated (`helidyn.wake.sequencing.interpolate_wake`)."""
     if not isinstance(ws, WakeSolution):
         raise TypeError(f"warm_start must be a WakeSolution or None; got {type(ws).__name__}")
+    if ws.tip_vortex.shape[1] != grid.n_psi:
+        return interpolate_wake(ws, grid, circulation_shape[1], root_vortex)
     fits = (ws.n_blades == grid.n_blades and ws.tip_vortex.shape[1:3] == (grid.n_psi, grid.n_zeta)
             and (ws.root_vortex is not None) == bool(root_vortex)
             and np.shape(ws.bound_circulation) == tuple(circulation_shape))
