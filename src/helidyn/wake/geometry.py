@@ -6,10 +6,11 @@ the blade that trailed it (time, ψ = Ωt), ζ_k = k Δζ the wake age, k = 0 at
 blade. Here Δψ = Δζ (then the five-point scheme marches along the characteristics
 ψ − ζ = const, see `helidyn.wake.relaxation`). Of the N_t turns, the last `far_turns`
 are the far wake: they convect with the fluid velocity of the last free node,
-averaged over the azimuths (no self-induction of their own), and for the induced velocities the wake is
-continued by `extension_turns` more turns, each a copy of the last turn shifted by
-that turn's displacement, so that the end of the free wake sees the wake below it
-and no truncation ("start vortex") error.
+averaged over the azimuths (no self-induction of their own; each trailer's own, or
+the tip vortex's for all, `WakeSystem.far_wake_velocity`), and for the induced
+velocities the wake is continued by `extension_turns` more turns, each a copy of the
+last turn shifted by that turn's displacement, so that the end of the free wake sees
+the wake below it and no truncation ("start vortex") error.
 
 Blades are equivalent in steady flight (also in a steady maneuver): the wake of blade
 b at time ψ_j is the wake of the reference blade at time ψ_j + 2πb/Nb, so only the
