@@ -12,11 +12,13 @@ failure in the last column.
 
     python studies/wake_convergence.py [--aircraft uh60a,bo105] [--mu 0.05,0.1,...]
         [--grids 15:2:2,10:2:2] [--merging/--no-merging] [--continuation CHORDS]
-        [--far-wake tip|trailer] [--smoke] [--out DIR]
+        [--far-wake trailer|tip] [--coarse DEG] [--smoke] [--out DIR]
 
 ``--continuation 0.3``: solve each wake first with a 0.3-chord core and follow it down
-to the physical core (`helidyn.wake.continuation`). ``--far-wake trailer``: each
-trailer's far wake convected with its own end velocity instead of the tip vortex's.
+to the physical core (`helidyn.wake.continuation`). ``--far-wake tip``: every
+trailer's far wake convected with the tip vortex's end velocity instead of its own.
+``--coarse 15``: grids finer than 15° start from the wake solved on the 15° grid
+(`helidyn.wake.sequencing`).
 
 A grid is Δψ[deg]:free turns:far turns. Writes wake_convergence.csv and
 wake_convergence.pdf (the table; the relaxation's RMS histories; λ0 over Pitt–Peters'
@@ -44,7 +46,8 @@ from helidyn.trim import state_at
 from helidyn.wake import PeriodicWake, WakeConvergenceError, physical_core_wake_options, solve_wake
 from helidyn.wake.circulation import blade_kinematics
 
-COLUMNS = ("aircraft", "mu", "dpsi_deg", "free_turns", "far_turns", "merging", "far_wake", "continuation_chords",
+COLUMNS = ("aircraft", "mu", "dpsi_deg", "free_turns", "far_turns", "merging", "far_wake", "coarse_dpsi_deg",
+           "continuation_chords",
            "relaxation_iterations",
            "relaxation_rms", "rms", "circulation_change", "time_s", "lambda0", "lambda0_pp",
            "kx", "kx_drees", "ct", "failure")
@@ -86,16 +89,19 @@ def drees_kx(mu: float, lam: float) -> float:
 
 
 def run_case(model, trim_result, mu, grid, merging: bool, continuation: float | None = None,
-             far_wake: str = "tip") -> dict:
+             far_wake: str = "trailer", coarse: float | None = None) -> dict:
     """One row of the table (see the module notes); `continuation` the start core
-    [chords] of a core continuation, or None; `far_wake` the far-wake closure
-    (`physical_core_wake_options`' `far_wake_velocity`)."""
+    [chords] of a core continuation, or None; `far_wake` the far-wake closure and
+    `coarse` the Δψ [deg] of grid sequencing (`physical_core_wake_options`'
+    `far_wake_velocity` and `coarse_dpsi_deg`)."""
     dpsi, free, far = grid
     options = physical_core_wake_options(model, dpsi_deg=dpsi, free_turns=free, far_turns=far,
-                                         continuation_core=continuation, far_wake_velocity=far_wake)
+                                         continuation_core=continuation, far_wake_velocity=far_wake,
+                                         coarse_dpsi_deg=coarse)
     options["vortex_merging"] = merging
     row = dict(aircraft=model.aircraft.name, mu=mu, dpsi_deg=dpsi, free_turns=free, far_turns=far, merging=merging,
-               far_wake=far_wake, continuation_chords="" if continuation is None else continuation)
+               far_wake=far_wake, coarse_dpsi_deg="" if options["coarse_dpsi"] is None else coarse,
+               continuation_chords="" if continuation is None else continuation)
     t0 = time.perf_counter()
     try:
         sol = solve_wake(model, trim_result, progress=False, **options)
@@ -138,6 +144,13 @@ def _far_wake_text(row: dict) -> str:
     return "the tip vortex's end velocity"
 
 
+def _sequencing_text(row: dict) -> str:
+    """How the row's wake started, in words."""
+    if row.get("coarse_dpsi_deg"):
+        return f"start: the {row['coarse_dpsi_deg']:g} deg grid's wake interpolated (grid sequencing)."
+    return "start: rigid helix, 300 relaxation iterations."
+
+
 def _start(row: dict) -> str:
     """The start core of a core continuation, e.g. "0.3c", or "-"."""
     start = row.get("continuation_chords")
@@ -173,6 +186,7 @@ def figures(rows: list[dict]) -> list:
         "",
         "grid: dpsi, free + far-wake turns. from: the start core of a core continuation (chords), '-' for none.",
         "far wake: convected with " + ", ".join(sorted({_far_wake_text(r) for r in rows})) + ".",
+        *sorted({_sequencing_text(r) for r in rows}),
         "relax, its RMS: relaxation iterations before the pseudo-transient continuation and their last",
         "RMS(dr)/R. RMS, dGamma: the converged wake's RMS(dr)/R of one predictor-corrector pass and",
         "largest relative change of the bound circulation, evaluated afresh.",
@@ -227,8 +241,10 @@ def main(argv=None) -> int:
                         help="vortex merging (default on); --no-merging for the wake without it")
     parser.add_argument("--continuation", type=float, default=None, metavar="CHORDS",
                         help="start core of a core continuation [chords] (default none)")
-    parser.add_argument("--far-wake", choices=("tip", "trailer"), default="tip",
-                        help="far wake convected with the tip vortex's end velocity (default) or each trailer's own")
+    parser.add_argument("--far-wake", choices=("trailer", "tip"), default="trailer",
+                        help="far wake convected with each trailer's own end velocity (default) or the tip vortex's")
+    parser.add_argument("--coarse", type=float, default=None, metavar="DEG",
+                        help="start finer grids from the wake solved on this grid [deg] (default: from the helix)")
     parser.add_argument("--smoke", action="store_true", help="one case (UH-60A, mu 0.2, 15 deg, 1 free turn)")
     parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[1] / "reports")
     args = parser.parse_args(argv)
@@ -239,6 +255,8 @@ def main(argv=None) -> int:
         grids = _grids(args.grids)
         if args.continuation is not None and not args.continuation > 0.1:
             raise ValueError(f"--continuation must exceed the physical core's 0.1 chord; got {args.continuation:g}")
+        if args.coarse is not None and not args.coarse > 0.0:
+            raise ValueError(f"--coarse must be a positive grid step [deg]; got {args.coarse:g}")
     except ValueError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
@@ -251,7 +269,7 @@ def main(argv=None) -> int:
         for mu in mus:
             tr = trim(model, FlightCondition(speed=mu * model.omega * model.rotor.radius))
             for grid in grids:
-                row = run_case(model, tr, mu, grid, args.merging, args.continuation, args.far_wake)
+                row = run_case(model, tr, mu, grid, args.merging, args.continuation, args.far_wake, args.coarse)
                 print(_line(row), flush=True)
                 rows.append(row)
     path = args.out / "wake_convergence.csv"

@@ -137,10 +137,9 @@ def test_physical_core_wake_with_the_circulation_loop(uh60a_model, uh60a_trims):
 
 @pytest.mark.slow
 def test_bo105_low_speed_wake_converges_with_two_far_turns(bo105_model):
-    """Opt-in (about 20 s). The Bo105 at μ = 0.05, `physical_core_wake_options` on the
+    """Opt-in (about a minute). The Bo105 at μ = 0.05, `physical_core_wake_options` on the
     15° grid with two free and two far turns: the wake converges directly (measured in
-    8 s; 32 s with each trailer's far wake on its own end velocity), where with one
-    far turn the branch from a thick core folds at 0.2775 chord
+    32 s), where with one far turn the branch from a thick core folds at 0.2775 chord
     (`helidyn.wake.continuation`). Its inflow passes the checks of the test above:
     λ0 within 15 % of Pitt–Peters' (measured +8 %), C_T within 10 % of the trim's."""
     from helidyn import FlightCondition, trim
@@ -161,12 +160,13 @@ def test_bo105_low_speed_wake_converges_with_two_far_turns(bo105_model):
 def test_uh60a_80_kt_wake_with_two_free_turns_converges(uh60a_model, uh60a_trims):
     """Opt-in (about 80 s). The UH-60A at 80 kt (μ = 0.186), `physical_core_wake_options`
     on the 15° grid with two free and two far turns: with the far wake convected with
-    the tip vortex's end velocity it converges (|F|∞ < 1e-9, measured in 73 s), where
-    each trailer's own end velocity leaves the root vortex's far wake wandering and
-    the continuation stalls at |F|∞ 0.09. Its inflow passes the checks above: λ0
+    the tip vortex's end velocity (`far_wake_velocity="tip"`) it converges (|F|∞ < 1e-9,
+    measured in 72 s), where with each trailer's own end velocity the residual sits in
+    the root vortex's far wake and the continuation stalls at |F|∞ 0.09. Its inflow passes the checks above: λ0
     within 15 % of Pitt–Peters' (measured −1 %), C_T within 10 % of the trim's."""
     tr = uh60a_trims[80]
-    options = physical_core_wake_options(uh60a_model, dpsi_deg=15.0, free_turns=2, far_turns=2)
+    options = physical_core_wake_options(uh60a_model, dpsi_deg=15.0, free_turns=2, far_turns=2,
+                                         far_wake_velocity="tip")
     sol = solve_wake(uh60a_model, tr, progress=False, **options)
     assert sol.circulation_history[-1] == 0.0  # finished by the continuation
     assert sol.options["far_wake_velocity"] == "tip"
@@ -192,11 +192,11 @@ def test_merging_leaves_the_hover_wake_alone(uh60a_model, uh60a_trims):
 
 def test_physical_core_wake_options(uh60a_model):
     """The settings: merging on, the solver's physical core left in place, the turns
-    counted as free plus far, the far wake convected with the tip vortex; bad grids
-    and an unknown far-wake closure named."""
+    counted as free plus far, each trailer's far wake on its own end velocity, no grid
+    sequencing; bad grids and an unknown far-wake closure named."""
     opts = physical_core_wake_options(uh60a_model, dpsi_deg=15.0, free_turns=2, far_turns=1)
     assert opts["vortex_merging"] and "initial_core_radius" not in opts
-    assert opts["far_wake_velocity"] == "tip"
+    assert opts["far_wake_velocity"] == "trailer" and opts["coarse_dpsi"] is None
     assert (opts["turns"], opts["far_turns"]) == (3, 1)
     assert opts["dpsi"] == pytest.approx(math.radians(15.0))
     with pytest.raises(ValueError, match="dpsi_deg"):

@@ -62,9 +62,9 @@ def test_interpolation_needs_the_same_turns_elements_and_vortices():
 
 def test_coarse_dpsi_is_checked(uh60a_model, uh60a_trims):
     """A coarse grid finer than the target, without the periodic solve or with a core
-    continuation is named before any work; the options sequence grids finer than 15°
-    (not with a core continuation)."""
-    options = physical_core_wake_options(uh60a_model, dpsi_deg=15.0, coarse_dpsi_deg=None)
+    continuation is named before any work; the options sequence a grid only from a
+    coarser one and not with a core continuation."""
+    options = physical_core_wake_options(uh60a_model, dpsi_deg=15.0)
     with pytest.raises(ValueError, match="coarse_dpsi must be coarser"):
         solve_wake(uh60a_model, uh60a_trims[80], progress=False, **(options | {"coarse_dpsi": math.radians(10.0)}))
     with pytest.raises(ValueError, match="coarse_dpsi needs newton=True"):
@@ -75,26 +75,31 @@ def test_coarse_dpsi_is_checked(uh60a_model, uh60a_trims):
     with pytest.raises(ValueError, match="coarse_dpsi and core_continuation exclude each other"):
         solve_wake(uh60a_model, uh60a_trims[80], progress=False,
                    **(options | {"coarse_dpsi": math.radians(30.0), "core_continuation": 0.2}))
-    assert physical_core_wake_options(uh60a_model, dpsi_deg=10.0)["coarse_dpsi"] == pytest.approx(math.radians(15.0))
-    assert physical_core_wake_options(uh60a_model, dpsi_deg=10.0, continuation_core=0.3)["coarse_dpsi"] is None
+    sequenced = physical_core_wake_options(uh60a_model, dpsi_deg=10.0, coarse_dpsi_deg=15.0)
+    assert sequenced["coarse_dpsi"] == pytest.approx(math.radians(15.0))
+    assert physical_core_wake_options(uh60a_model, dpsi_deg=15.0, coarse_dpsi_deg=15.0)["coarse_dpsi"] is None
+    assert physical_core_wake_options(uh60a_model, dpsi_deg=10.0, coarse_dpsi_deg=15.0,
+                                      continuation_core=0.3)["coarse_dpsi"] is None
     with pytest.raises(ValueError, match="coarse_dpsi_deg"):
         physical_core_wake_options(uh60a_model, coarse_dpsi_deg=0.0)
 
 
 @pytest.mark.slow
 def test_sequenced_wake_converges_on_the_10_degree_grid(uh60a_model):
-    """Opt-in (about 3 minutes). The UH-60A at μ = 0.15, `physical_core_wake_options` on
-    the 10° grid (2 free + 2 far turns), which start from the wake solved on the 15°
-    grid: it converges (|F|∞ < 1e-9; from the helix the continuation stalls at
-    |F|∞ 0.08), and its inflow is the 15° wake's within the grids' difference
-    (λ0 within 5 %, measured 0.0175 against 0.0180, and within 15 % of Pitt–Peters')."""
+    """Opt-in (about 4 minutes). The UH-60A at μ = 0.15, `physical_core_wake_options` on
+    the 10° grid (2 free + 2 far turns, the far wake on the tip vortex's end velocity)
+    started from the wake solved on the 15° grid: it converges (|F|∞ < 1e-9; from the
+    helix the continuation stalls at |F|∞ 0.08), and its inflow is the 15° wake's
+    within the grids' difference (λ0 within 5 %, measured 0.0175 against 0.0180, and
+    within 15 % of Pitt–Peters')."""
     from helidyn import FlightCondition, trim
     from helidyn.trim import state_at
 
     model = uh60a_model
     tr = trim(model, FlightCondition(speed=0.15 * model.omega * model.rotor.radius))
-    fine = solve_wake(model, tr, progress=False, **physical_core_wake_options(model, dpsi_deg=10.0))
-    coarse = solve_wake(model, tr, progress=False, **physical_core_wake_options(model, dpsi_deg=15.0))
+    options = dict(far_wake_velocity="tip", coarse_dpsi_deg=15.0)
+    fine = solve_wake(model, tr, progress=False, **physical_core_wake_options(model, dpsi_deg=10.0, **options))
+    coarse = solve_wake(model, tr, progress=False, **physical_core_wake_options(model, dpsi_deg=15.0, **options))
     assert fine.circulation_history[-1] == 0.0  # finished by the periodic solve
     assert fine.options["coarse_dpsi"] == pytest.approx(math.radians(15.0))
     assert fine.inflow_harmonics[0] == pytest.approx(coarse.inflow_harmonics[0], rel=0.05)

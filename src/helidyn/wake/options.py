@@ -71,8 +71,8 @@ def forward_flight_wake_options(model, *, fine: bool = False, core: float | None
 
 
 def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int = 2, far_turns: int = 2,
-                               continuation_core: float | None = None, far_wake_velocity: str = "tip",
-                               coarse_dpsi_deg: float | None = 15.0) -> dict:
+                               continuation_core: float | None = None, far_wake_velocity: str = "trailer",
+                               coarse_dpsi_deg: float | None = None) -> dict:
     """Forward-flight free-wake settings with the physical core and vortex merging.
 
     The free vortices keep `solve_wake`'s physical core (Vatistas n = 2, 0.1 chord,
@@ -114,13 +114,13 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
     continuation_core : float, optional
         Solve first with this r_c0 [chords] (above 0.1) and continue down to the
         physical core (`solve_wake`'s `core_continuation`).
-    far_wake_velocity : {"tip", "trailer"}
-        The far wake of every trailer convected with the tip vortex's end velocity
-        (default), or each with its own (`solve_wake`).
-    coarse_dpsi_deg : float or None
+    far_wake_velocity : {"trailer", "tip"}
+        The far wake of each trailer convected with its own end velocity (default),
+        or every trailer's with the tip vortex's (`solve_wake`).
+    coarse_dpsi_deg : float, optional
         On a grid finer than this Δψ [deg], solve the wake on it first and start from
-        that wake interpolated (`solve_wake`'s `coarse_dpsi`, grid sequencing); None:
-        from the helix. Not with `continuation_core`.
+        that wake interpolated (`solve_wake`'s `coarse_dpsi`, grid sequencing); None
+        (default): from the helix. Not with `continuation_core`.
 
     Returns
     -------
@@ -134,8 +134,8 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
     count("far_turns", far_turns, 0)
     if continuation_core is not None:
         positive("continuation_core", continuation_core, unit=" [chords]")
-    if far_wake_velocity not in ("tip", "trailer"):
-        raise ValueError(f"far_wake_velocity must be 'tip' or 'trailer'; got {far_wake_velocity!r}")
+    if far_wake_velocity not in ("trailer", "tip"):
+        raise ValueError(f"far_wake_velocity must be 'trailer' or 'tip'; got {far_wake_velocity!r}")
     if coarse_dpsi_deg is not None:
         positive("coarse_dpsi_deg", coarse_dpsi_deg, unit=" [deg]")
     sequenced = coarse_dpsi_deg is not None and float(coarse_dpsi_deg) > float(dpsi_deg) and continuation_core is None
