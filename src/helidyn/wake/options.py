@@ -87,21 +87,36 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
     `studies/wake_convergence.py` measures where it converges (2 cores):
 
     * 15° grid, two free and two far-wake turns: both aircraft at μ = 0.05, 0.1, 0.15,
-      0.2, 0.3 and 0.35, the UH-60A in 25–116 s, the Bo105 in 21–417 s; not the UH-60A
-      at 80 kt (μ = 0.186: the continuation stalls at |F|∞ 0.09).
+      0.2, 0.3 and 0.35, the UH-60A in 25–116 s, the Bo105 in 21–417 s. Between them
+      the UH-60A has point holes: of 17 advance ratios from 0.05 to 0.35 it fails at
+      0.12, 0.125, 0.186 (80 kt: the continuation stalls at |F|∞ 0.09) and 0.28 and
+      converges at 0.18 and 0.279. With the far wake on the tip vortex's end velocity
+      (`far_wake_velocity="tip"`) it converges at 80 kt (72 s) but fails at 0.18
+      instead (`helidyn.wake.WakeSystem`); the Bo105 converges with it at all of
+      μ = 0.05–0.35 tried (nine, 3–64 s). In a hole (UH-60A, μ = 0.125, tip) every
+      step of the continuation is accepted with Δτ at 0.1–1 and |F|∞ wanders at
+      0.03–0.2: the pseudo-time dynamics does not settle and the steps never become
+      Newton's; growing Δτ by at least 1.5 a step reaches |F|∞ 2e-3, then the long
+      steps overshoot.
     * With one far turn instead, the Bo105 fails at μ = 0.05 and 0.1: at 0.05 the
       branch of wakes followed down from a 0.3-chord core folds at 0.2775 chord
       (`helidyn.wake.continuation`). The short far wake, not the core, is at fault.
     * 10° grid, 2 + 2 turns: the UH-60A at μ = 0.05, 0.2, 0.3 and 0.35 (20–160 s),
       the Bo105 at 0.1, 0.15 and 0.35; the others do not settle (the pseudo-time
       dynamics of the geometry wanders, with three far turns too).
+    * Grid sequencing from the 15° wake (`coarse_dpsi_deg=15`, with the tip
+      closure) converges the UH-60A at μ = 0.15 on the 10° grid (155 s in all) and
+      the Bo105 at 0.2, but loses the UH-60A at 0.05 and the Bo105 at 0.1 and 0.15,
+      and at the Bo105's 0.05 it reaches another periodic wake than the core
+      continuation's (`helidyn.wake.sequencing`).
 
     Solving the wake with a thicker core first and following it down to the physical
     one (`continuation_core`, `helidyn.wake.continuation`) converges the UH-60A at
     μ = 0.15 on the 10° grid (from 0.3 chord, 51 minutes), the Bo105 at μ = 0.05 on
     the 10° grid (from 0.3 chord, 307 s) and the UH-60A at 80 kt on the 15° grid with
-    one far turn (from 0.2 chord, 26 minutes). It is slow where each step's Newton
-    takes 8–36 steps.
+    one far turn (from 0.2 chord, 26 minutes); with the tip closure the Bo105 at
+    μ = 0.05 on the 10° grid in 159 s (λ0 0.0419, the 15° wake's 0.0423). It is slow
+    where each step's Newton takes 8–36 steps.
 
     Parameters
     ----------

@@ -1,22 +1,32 @@
 """Grid sequencing: a wake solved on a coarse grid, interpolated to start a finer one.
 
-On the 10° grid with the physical core the periodic wake equations do not converge
-from the rigid helix and 300 relaxation iterations in most of forward flight: the
-pseudo-transient continuation (`helidyn.wake.periodic`) wanders at |F|∞ 0.04–0.3,
-and natural continuation in μ fails even for Δμ = 0.001 because the far wake moves by
-several core radii (Newton's basin). On the 15° grid the same wakes converge. The
-15° wake interpolated to the 10° grid is within the finer grid's discretization
-error of its solution, close enough for the continuation to converge from it: the
-UH-60A at μ = 0.15, 10° grid, 2 free + 2 far turns, converges in 104 s from the
-interpolated 15° wake (51 s), where from the helix it stalls at |F|∞ 0.08 after 189 s
-and the core continuation from 0.3 chord took 51 minutes. (Nested iteration, the
-first half of full multigrid; Briggs, Henson & McCormick, *A Multigrid Tutorial*,
-2nd ed., SIAM 2000, Ch. 3.)
+On the 10° grid with the physical core the periodic wake equations often do not
+converge from the rigid helix and 300 relaxation iterations: the pseudo-transient
+continuation (`helidyn.wake.periodic`) wanders at |F|∞ 0.04–0.5 with all its steps
+accepted and Δτ held at 0.1–1 (the pseudo-time dynamics of the wake does not settle,
+so the steps never become Newton's), and natural continuation in μ fails even for
+Δμ = 0.001 because the far wake moves by several core radii. Started instead from
+the wake of a coarser grid, interpolated (nested iteration, the first half of full
+multigrid; Briggs, Henson & McCormick, *A Multigrid Tutorial*, 2nd ed., SIAM 2000,
+Ch. 3), the continuation starts near a solution.
 
-The nodes r(ψ_j, ζ_k) of each trailer are interpolated by tensor-product cubic
-splines: periodic in the azimuth ψ of the blade, not-a-knot along the wake age ζ (the
-same turns on both grids), each Cartesian component in the hub axes separately; the
-bound circulation Γ(ψ, r) by a periodic cubic spline in ψ at each element.
+Measured (`physical_core_wake_options`, 2 free + 2 far turns, the far wake on the tip
+vortex's end velocity, from the 15° wake, 2 cores):
+
+* UH-60A: converges at μ = 0.15 (104 s after the 15° wake's 51 s; from the helix it
+  stalls at |F|∞ 0.08, the core continuation from 0.3 chord took 51 minutes), 0.2,
+  0.3 and 0.35 (15–128 s); not at 0.05, 0.1 and 0.186 (0.05 converges from the helix).
+* Bo105: converges at 0.2 and 0.35 and at 0.05; not at 0.1, 0.15 and 0.3 (0.1 and 0.15
+  converge from the helix). At μ = 0.05 it lands on another periodic wake than the
+  core continuation's: λ0 0.0336, k_x 0.21, C_T 0.00550 against 0.0419, 0.68, 0.00463
+  (the 15° wake: 0.0423, 0.68, 0.00458). The periodic wake equations have more than one
+  solution there; which one a start reaches is not controlled.
+
+So it is a start to try where the helix fails, not a better default. The nodes
+r(ψ_j, ζ_k) of each trailer are interpolated by tensor-product cubic splines:
+periodic in the azimuth ψ of the blade, not-a-knot along the wake age ζ (the same
+turns on both grids), each Cartesian component in the hub axes separately; the bound
+circulation Γ(ψ, r) by a periodic cubic spline in ψ at each element.
 """
 
 from __future__ import annotations

@@ -232,12 +232,11 @@ def solve_wake(
         The wake of a nearby trim on the same grid (blades, Δψ, turns, root vortex),
         or on another Δψ with the same blades, turns and vortices (interpolated,
         `helidyn.wake.sequencing`): its vortex geometry starts the relaxation instead
-        of the rigid helix and, with
-        the circulation loop on, its bound circulation starts the loop instead of this
-        trim's (`trim_with_wake` in hover). In forward flight it can keep the trim loop
-        from settling: the previous wake's blade–vortex-driven circulation peaks feed
-        the next wake's roll-up (UH-60A at 80 kt: the loop's control changes stay at
-        0.14–0.40° over 8 wake solutions).
+        of the rigid helix and, with the circulation loop on, its bound circulation
+        starts the loop instead of this trim's (`trim_with_wake` in hover). In forward
+        flight it can keep the trim loop from settling: the previous wake's
+        blade–vortex-driven circulation peaks feed the next wake's roll-up (UH-60A at
+        80 kt: the loop's control changes stay at 0.14–0.40° over 8 wake solutions).
     kernel : {"fast", "exact"}
         Biot–Savart kernel variant.
     vortex_merging : bool
@@ -297,9 +296,10 @@ def solve_wake(
         Grid sequencing (`helidyn.wake.sequencing`): solve the wake first on the
         coarser grid Δψ = `coarse_dpsi` [rad] with the same settings, interpolate it to
         this grid, relax it once and finish with the periodic solve (needs `newton`,
-        not with `core_continuation`; not used with a `warm_start`). It converges the physical core on the 10° grid
-        where the continuation from the helix wanders (UH-60A, μ = 0.15, from 15°:
-        155 s in all).
+        not with `core_continuation`; not used with a `warm_start`). It converges some
+        10° wakes where the continuation from the helix wanders (UH-60A, μ = 0.15, from
+        15°: 155 s in all) and loses others; at the Bo105's μ = 0.05 it reaches another
+        periodic wake than the core continuation's (the module notes).
     progress : bool
         Show progress bars (tqdm).
 
