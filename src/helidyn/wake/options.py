@@ -97,7 +97,9 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
       step of the continuation is accepted with Δτ at 0.1–1 and |F|∞ wanders at
       0.03–0.2: the pseudo-time dynamics does not settle and the steps never become
       Newton's; growing Δτ by at least 1.5 a step reaches |F|∞ 2e-3, then the long
-      steps overshoot.
+      steps overshoot, and Newton–Krylov with an Armijo line search from that best
+      iterate takes steps of 2.5e-4 with ‖F‖ falling 0.03 % a step: a local minimum
+      of ‖F‖ rather than a nearby root, as at a fold of the branch of solutions.
     * With one far turn instead, the Bo105 fails at μ = 0.05 and 0.1: at 0.05 the
       branch of wakes followed down from a 0.3-chord core folds at 0.2775 chord
       (`helidyn.wake.continuation`). The short far wake, not the core, is at fault.
