@@ -99,7 +99,8 @@ def test_rotor_measurement_inverts_the_multiblade_transform(uh60a_model, uh60a_t
         labels = mbc.harmonic_labels(L.n_blades)
         expected = [x_nr[(L.velocities if n.startswith("qd") else L.displacements)
                          [int(n.split("_")[0].lstrip("qd")) - 1, labels.index(n.split("_")[1])]] for n in names]
-        np.testing.assert_allclose(measure(y, psi), expected, rtol=1e-9, atol=1e-14)
+        # y − y_trim cancels to round-off of the trim's largest state (3.5e-14 seen on a 9e-6 signal)
+        np.testing.assert_allclose(measure(y, psi), expected, rtol=1e-9, atol=1e-13 * np.abs(y_trim).max())
         # mixed with states of the model, each signal in its own slot
         mixed = MeasuredSignals(uh60a_model, ["theta", "q2_1c", "p"]).values(y, psi)
         np.testing.assert_array_equal(mixed[[0, 2]], y[[L.index("theta"), L.index("p")]])
