@@ -2,10 +2,10 @@
 
 On the 10° grid with the physical core the periodic wake equations often do not
 converge from the rigid helix and 300 relaxation iterations: the pseudo-transient
-continuation (`helidyn.wake.periodic`) wanders at |F|∞ 0.04–0.5 with all its steps
-accepted and Δτ held at 0.1–1 (the pseudo-time dynamics of the wake does not settle,
-so the steps never become Newton's), and natural continuation in μ fails even for
-Δμ = 0.001 because the far wake moves by several core radii. Started instead from
+continuation (`helidyn.wake.periodic`) wanders at |F|∞ 0.04–0.5 (in a hole of the
+15° grid all its steps are accepted with Δτ at 0.1–1: the pseudo-time dynamics of the
+wake does not settle, so the steps never become Newton's), and natural continuation
+in μ fails even for Δμ = 0.001 because the far wake moves by several core radii. Started instead from
 the wake of a coarser grid, interpolated (nested iteration, the first half of full
 multigrid; Briggs, Henson & McCormick, *A Multigrid Tutorial*, 2nd ed., SIAM 2000,
 Ch. 3), the continuation starts near a solution.
@@ -17,9 +17,9 @@ vortex's end velocity, from the 15° wake, 2 cores):
   stalls at |F|∞ 0.08, the core continuation from 0.3 chord took 51 minutes), 0.2,
   0.3 and 0.35 (15–128 s); not at 0.05, 0.1 and 0.186 (0.05 converges from the helix).
 * Bo105: converges at 0.2 and 0.35 and at 0.05; not at 0.1, 0.15 and 0.3 (0.1 and 0.15
-  converge from the helix). At μ = 0.05 it lands on another periodic wake than the
-  core continuation's: λ0 0.0336, k_x 0.21, C_T 0.00550 against 0.0419, 0.68, 0.00463
-  (the 15° wake: 0.0423, 0.68, 0.00458). The periodic wake equations have more than one
+  converge from the helix with each trailer's own far-wake velocity). At μ = 0.05 it
+  lands on another periodic wake than the core continuation's: λ0 0.0336, k_x 0.21,
+  C_T 0.00550 against 0.0419, 0.68, 0.00463 (the 15° wake: 0.0423, 0.68, 0.00458). The periodic wake equations have more than one
   solution there; which one a start reaches is not controlled.
 
 So it is a start to try where the helix fails, not a better default. The nodes
