@@ -110,6 +110,7 @@ def test_far_wake_velocity_per_trailer_or_the_tips():
     tip = replace(s, far_wake_velocity="tip").node_velocity(geometry)
     np.testing.assert_array_equal(own[:, :, :nf], tip[:, :, :nf])
     for t in range(2):
-        np.testing.assert_allclose(own[:, t, nf:], np.broadcast_to(own[:, t, nf - 1].mean(axis=0), own[:, t, nf:].shape))
-        np.testing.assert_allclose(tip[:, t, nf:], np.broadcast_to(own[:, 0, nf - 1].mean(axis=0), tip[:, t, nf:].shape))
+        own_end, tip_end = own[:, t, nf - 1].mean(axis=0), own[:, 0, nf - 1].mean(axis=0)
+        np.testing.assert_allclose(own[:, t, nf:], np.broadcast_to(own_end, own[:, t, nf:].shape))
+        np.testing.assert_allclose(tip[:, t, nf:], np.broadcast_to(tip_end, tip[:, t, nf:].shape))
     assert np.max(np.abs(own[:, 1, nf - 1].mean(axis=0) - own[:, 0, nf - 1].mean(axis=0))) > 0.1  # [m/s]

@@ -19,8 +19,9 @@ vortex's end velocity, from the 15° wake, 2 cores):
 * Bo105: converges at 0.2 and 0.35 and at 0.05; not at 0.1, 0.15 and 0.3 (0.1 and 0.15
   converge from the helix with each trailer's own far-wake velocity). At μ = 0.05 it
   lands on another periodic wake than the core continuation's: λ0 0.0336, k_x 0.21,
-  C_T 0.00550 against 0.0419, 0.68, 0.00463 (the 15° wake: 0.0423, 0.68, 0.00458). The periodic wake equations have more than one
-  solution there; which one a start reaches is not controlled.
+  C_T 0.00550 against 0.0419, 0.68, 0.00463 (the 15° wake: 0.0423, 0.68, 0.00458).
+  The periodic wake equations have more than one solution there; which one a start
+  reaches is not controlled.
 
 So it is a start to try where the helix fails, not a better default. The nodes
 r(ψ_j, ζ_k) of each trailer are interpolated by tensor-product cubic splines:
