@@ -199,7 +199,9 @@ def figures(rows: list[dict]) -> list:
     for row in rows:
         label = f"{row['aircraft']} mu {row['mu']:.2f}, {row['dpsi_deg']:g} deg {row['free_turns']}+{row['far_turns']}"
         style = "-" if not row.get("failure") else ":"
-        axes[0].semilogy(np.arange(1, row["history"].size + 1), row["history"], style, lw=0.8, label=label)
+        marker = "o" if row["history"].size < 5 else None  # a sequenced wake relaxes once: a point, not a line
+        axes[0].semilogy(np.arange(1, row["history"].size + 1), row["history"], style, lw=0.8, marker=marker,
+                         label=label)
     axes[0].axhline(1e-4, color="k", lw=0.6, ls="--")
     axes[0].set(xlabel="relaxation iteration (all circulation passes)", ylabel="RMS(dr)/R",
                 title="Relaxation before the continuation (dotted: not converged)")
