@@ -99,7 +99,11 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
       Newton's; growing Δτ by at least 1.5 a step reaches |F|∞ 2e-3, then the long
       steps overshoot, and Newton–Krylov with an Armijo line search from that best
       iterate takes steps of 2.5e-4 with ‖F‖ falling 0.03 % a step: a local minimum
-      of ‖F‖ rather than a nearby root, as at a fold of the branch of solutions.
+      of ‖F‖ rather than a nearby root. The converged wakes are stable fixed points of
+      the pseudo-time dynamics dz/dτ = F, and none shows a fold coming: the rightmost
+      eigenvalue of the Jacobian (ARPACK) is −0.25 and −0.22 (real) beside the 80 kt
+      hole (μ = 0.175 and 0.2), −0.06 ± 0.30i at 0.15, and −0.09 ± 0.52i at 80 kt with
+      the tip closure.
     * With one far turn instead, the Bo105 fails at μ = 0.05 and 0.1: at 0.05 the
       branch of wakes followed down from a 0.3-chord core folds at 0.2775 chord
       (`helidyn.wake.continuation`). The short far wake, not the core, is at fault.
