@@ -99,8 +99,11 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
       Newton's; growing Δτ by at least 1.5 a step reaches |F|∞ 2e-3, then the long
       steps overshoot, and Newton–Krylov with an Armijo line search from that best
       iterate takes steps of 2.5e-4 with ‖F‖ falling 0.03 % a step: a local minimum
-      of ‖F‖ rather than a nearby root. The converged wakes are stable fixed points of
-      the pseudo-time dynamics dz/dτ = F, and none shows a fold coming: the rightmost
+      of ‖F‖ rather than a nearby root. The core continuation from 0.3 chord stalls
+      there too (7 minutes, either closure; its Newton at |F|∞ 2e-3–5e-3; with each
+      trailer's far wake the last secant slopes ‖dz/dr_c0‖ 256 and 347 /m, growing).
+      The converged wakes are stable fixed points of the pseudo-time dynamics
+      dz/dτ = F, and none shows a fold coming in μ: the rightmost
       eigenvalue of the Jacobian (ARPACK) is −0.25 and −0.22 (real) beside the 80 kt
       hole (μ = 0.175 and 0.2), −0.06 ± 0.30i at 0.15, and −0.09 ± 0.52i at 80 kt with
       the tip closure.
