@@ -14,6 +14,8 @@ import math
 
 import numpy as np
 
+from .relaxation import check_far_wake_velocity
+
 __all__ = ["HOVER_ADVANCE_RATIO", "THICK_CORE_ADVANCE_RATIO", "forward_flight_wake_options",
            "physical_core_wake_options", "trim_wake_options"]
 
@@ -158,8 +160,7 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
     count("far_turns", far_turns, 0)
     if continuation_core is not None:
         positive("continuation_core", continuation_core, unit=" [chords]")
-    if far_wake_velocity not in ("trailer", "tip"):
-        raise ValueError(f"far_wake_velocity must be 'trailer' or 'tip'; got {far_wake_velocity!r}")
+    check_far_wake_velocity(far_wake_velocity)
     if coarse_dpsi_deg is not None:
         positive("coarse_dpsi_deg", coarse_dpsi_deg, unit=" [deg]")
     sequenced = coarse_dpsi_deg is not None and float(coarse_dpsi_deg) > float(dpsi_deg) and continuation_core is None

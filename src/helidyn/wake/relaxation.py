@@ -45,7 +45,19 @@ from .biot_savart import grouped_velocity
 from .geometry import KINEMATIC_VISCOSITY, WakeGrid, core_radius
 from .merging import node_pair_cores
 
-__all__ = ["WakeConvergenceError", "WakeSystem", "RelaxationResult", "relax_wake", "rigid_helix", "sweep"]
+__all__ = ["WakeConvergenceError", "WakeSystem", "RelaxationResult", "relax_wake", "rigid_helix", "sweep",
+           "FAR_WAKE_VELOCITIES", "check_far_wake_velocity"]
+
+#: The far-wake closures of `WakeSystem.far_wake_velocity`.
+FAR_WAKE_VELOCITIES = ("trailer", "tip")
+
+
+def check_far_wake_velocity(value) -> str:
+    """`value` if it names a far-wake closure (`FAR_WAKE_VELOCITIES`), else ValueError
+    naming the argument."""
+    if value not in FAR_WAKE_VELOCITIES:
+        raise ValueError(f"far_wake_velocity must be 'trailer' or 'tip'; got {value!r}")
+    return value
 
 
 class WakeConvergenceError(HelidynError, RuntimeError):

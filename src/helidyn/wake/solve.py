@@ -64,7 +64,7 @@ from .continuation import continue_in_core
 from .geometry import KINEMATIC_VISCOSITY, core_radius, make_grid
 from .periodic import PeriodicWake, WakeNewtonError
 from .problem import WakeProblem
-from .relaxation import WakeConvergenceError, relax_wake, rigid_helix
+from .relaxation import WakeConvergenceError, check_far_wake_velocity, relax_wake, rigid_helix
 from .sequencing import interpolate_wake
 from .solution import WakeSolution, fit_linear_inflow
 
@@ -329,8 +329,7 @@ def solve_wake(
         raise ValueError("core_continuation needs newton=True (each step is a Newton–Krylov solve)")
     if coarse_dpsi is not None:
         _check_coarse_grid(coarse_dpsi, dpsi, newton, core_continuation)
-    if far_wake_velocity not in ("trailer", "tip"):
-        raise ValueError(f"far_wake_velocity must be 'trailer' or 'tip'; got {far_wake_velocity!r}")
+    check_far_wake_velocity(far_wake_velocity)
     if newton_method not in ("newton", "continuation"):
         raise ValueError(f"newton_method must be 'newton' or 'continuation'; got {newton_method!r}")
     if newton_steps is not None:
