@@ -23,7 +23,7 @@ from .periodic import PeriodicWake, WakeNewtonError
 from .problem import WakeProblem
 from .relaxation import WakeConvergenceError, WakeSystem, relax_wake, rigid_helix
 from .solution import WakeSolution, fit_linear_inflow
-from .solve import solve_wake
+from .solve import continue_wake, solve_wake
 
 __all__ = [
     "PeriodicWake",
@@ -34,6 +34,7 @@ __all__ = [
     "WakeSolution",
     "WakeSystem",
     "biot_savart",
+    "continue_wake",
     "biot_savart_numpy",
     "core_radius",
     "fit_linear_inflow",

@@ -52,14 +52,15 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
+from scipy.sparse.linalg import LinearOperator
 
 from .._checks import count
-from .periodic import PeriodicWake, WakeNewtonError
+from .periodic import PeriodicWake, WakeNewtonError, counted_gmres
 
-__all__ = ["ContinuationStep", "continue_in_core"]
+__all__ = ["ArclengthStep", "ContinuationStep", "blend_kinematics", "continue_in_core", "follow_kinematics"]
 
 
 @dataclass(frozen=True)
@@ -193,3 +194,225 @@ def continue_in_core(periodic: PeriodicWake, target: float, *, first_ratio: floa
         if step.newton_steps <= 6:
             ratio = ratio**2
     return current, steps
+
+
+# ---------------------------------------------------------------------------------------
+# Pseudo-arclength continuation in the blade kinematics
+# ---------------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class ArclengthStep:
+    """One accepted step of `follow_kinematics`.
+
+    Attributes
+    ----------
+    s : float
+        Homotopy parameter reached (0: the start's kinematics, 1: the target's).
+    direction : float
+        ds/dh, the s-part of the unit secant in the weighted unknowns (module notes):
+        1 where the wake moves little with s, 0 at a fold, negative past one.
+    newton_steps : int
+        Corrector steps taken from the predictor.
+    residual : float
+        ‖F‖∞ of the accepted point.
+    step : float
+        Arclength of the step in the weighted unknowns.
+    elapsed : float
+        Wall time of the step, refused tries included [s].
+    """
+
+    s: float
+    direction: float
+    newton_steps: int
+    residual: float
+    step: float
+    elapsed: float
+
+
+def blend_kinematics(start, end, s: float):
+    """κ(s) = (1 − s) κ_0 + s κ_1, field by field.
+
+    `BladeKinematics` is linear in the rotating-frame states and controls (the
+    element, tip and root positions in the modal coordinates, the hub's air
+    velocity and rates in the body states), so this is the kinematics of the
+    blended states (1 − s) y_0 + s y_1, (1 − s) u_0 + s u_1 at the same azimuths."""
+    return type(start)(**{f.name: (1.0 - s) * getattr(start, f.name) + s * getattr(end, f.name)
+                          if f.name != "psi" else start.psi for f in fields(start)})
+
+
+class _Homotopy:
+    """F(z, s) of the periodic wake equations for the kinematics κ(s), with the
+    bordered operator of the arclength corrector."""
+
+    def __init__(self, periodic: PeriodicWake, kinematics, ds: float = 1e-4):
+        self.periodic, self.start, self.end, self.ds = periodic, periodic.problem.kinematics, kinematics, ds
+        self._problems = {}
+
+    def problem(self, s: float):
+        key = float(s)
+        if key not in self._problems:
+            if len(self._problems) > 6:
+                self._problems.clear()
+            self._problems[key] = self.periodic.problem.with_kinematics(blend_kinematics(self.start, self.end, key))
+        return self._problems[key]
+
+    def residual(self, z, s: float) -> np.ndarray:
+        return self.periodic.residual(z, self.problem(s))
+
+    def d_ds(self, z, s: float) -> np.ndarray:
+        """∂F/∂s by central differences."""
+        return (self.residual(z, s + self.ds) - self.residual(z, s - self.ds)) / (2.0 * self.ds)
+
+    def jacobian(self, z, s: float, f) -> LinearOperator:
+        """∂F/∂z at (z, s) as forward-difference products (as `PeriodicWake.solve`)."""
+        def matvec(v):
+            v = np.ravel(v)
+            vmax = float(np.max(np.abs(v)))
+            if vmax == 0.0:
+                return np.zeros_like(v)
+            eps = 1e-6 / vmax
+            return (self.residual(z + eps * v, s) - f) / eps
+
+        return LinearOperator((z.size, z.size), matvec=matvec, dtype=float)
+
+
+def _corrector(hom: _Homotopy, z_p, s_p, t_z, t_s, weight: float, tolerance: float, newton_steps: int,
+               gmres_tolerance: float, max_products: int):
+    """Newton on F(z, s) = 0 with t·(x − x_p) = 0 (Keller's pseudo-arclength
+    condition in the weighted unknowns x = (z, W s)) from the predictor x_p: the
+    bordered system [J, F_s; t_zᵀ, W² t_s] by GMRES. Returns (z, s, ‖F‖∞ history) or
+    None with the history when it does not reach `tolerance`."""
+    z, s = z_p.copy(), float(s_p)
+    history = []
+    for _ in range(newton_steps + 1):
+        f = hom.residual(z, s)
+        history.append(float(np.max(np.abs(f))))
+        if not np.all(np.isfinite(f)):
+            break
+        if history[-1] < tolerance:
+            return z, s, history
+        if len(history) > 3 and history[-1] > 0.5 * min(history[:-1]):
+            break  # not contracting: the step is too long for Newton
+        jac, f_s = hom.jacobian(z, s, f), hom.d_ds(z, s)
+        g = float(t_z @ (z - z_p) + weight**2 * t_s * (s - s_p))
+
+        def matvec(v, jac=jac, f_s=f_s):
+            v = np.ravel(v)
+            return np.concatenate([jac.matvec(v[:-1]) + f_s * v[-1], [t_z @ v[:-1] + weight**2 * t_s * v[-1]]])
+
+        op = LinearOperator((z.size + 1, z.size + 1), matvec=matvec, dtype=float)
+        d, _ = counted_gmres(op, -np.concatenate([f, [g]]), gmres_tolerance, max_products)
+        z, s = z + d[:-1], s + float(d[-1])
+    return None, None, history
+
+
+def follow_kinematics(periodic: PeriodicWake, kinematics, *, tolerance: float = 1e-9, step_tolerance: float = 1e-6,
+                      first_step: float = 0.1, newton_steps: int = 10, smallest_step: float = 1e-4,
+                      max_steps: int = 2000, gmres_tolerance: float = 1e-3, max_products: int = 400,
+                      progress=None):
+    """Follow the periodic wake from its problem's kinematics to `kinematics` by
+    pseudo-arclength continuation (Keller 1977; Allgower & Georg 2003, ch. 2 and 10).
+
+    The homotopy κ(s) = (1 − s) κ_0 + s κ_1 (`blend_kinematics`) joins the solved
+    wake's kinematics (s = 0) to the target (s = 1), e.g. the trims at two advance
+    ratios. The branch of solutions (z(h), s(h)) is followed in its arclength h in
+    the weighted unknowns x = (z, W s), W = ‖dz/ds‖ at the start (so that z and s
+    weigh alike): each step predicts along the secant of the last two points (the
+    tangent J dz/ds = −∂F/∂s, by GMRES, for the first), corrects by Newton on F = 0
+    in the plane normal to it (`_corrector`), so it passes folds where s turns
+    back, where natural continuation in s stops. A step whose corrector converges
+    in three Newton steps or fewer lets the next grow by 1.5; one that does not is
+    retried with half the length. When s passes 1, the point at s = 1 interpolated
+    on the last secant is finished by `PeriodicWake.solve` (Newton) to `tolerance`.
+
+    Parameters
+    ----------
+    periodic : PeriodicWake
+        Solved (‖F‖∞ below `step_tolerance`) for its problem's kinematics.
+    kinematics : BladeKinematics
+        The target, at the same azimuths.
+    tolerance, step_tolerance : float
+        ‖F‖∞ of the end and of the points of the branch.
+    first_step : float
+        Arclength of the first step over W (about the change of s).
+    newton_steps : int
+        Corrector steps allowed per try.
+    smallest_step : float
+        A step shorter than this (over W) that does not converge ends the
+        continuation.
+    max_steps : int
+        Accepted steps allowed.
+    gmres_tolerance, max_products : float, int
+        Each linear solve's relative residual and its Jacobian–vector products.
+    progress : callable, optional
+        Called with each accepted `ArclengthStep`.
+
+    Returns
+    -------
+    periodic : PeriodicWake
+        The wake solved for `kinematics` (a new object; the argument is left as it is).
+    steps : list of ArclengthStep
+
+    Raises
+    ------
+    ValueError
+        If the target's azimuths differ from the start's, or an argument is out of range.
+    WakeNewtonError
+        If the start is not solved, a step shorter than `smallest_step` does not
+        converge, or `max_steps` steps do not reach s = 1 (the message gives s reached).
+    """
+    start = periodic.problem.kinematics
+    if np.shape(kinematics.psi) != np.shape(start.psi) or not np.allclose(kinematics.psi, start.psi):
+        raise ValueError("kinematics must be given at the start's azimuths (the wake grid's psi)")
+    for name, value in (("first_step", first_step), ("smallest_step", smallest_step)):
+        if not (math.isfinite(value) and value > 0.0):
+            raise ValueError(f"{name} must be positive; got {value!r}")
+    count("newton_steps", newton_steps, 1, type_error=ValueError)
+    count("max_steps", max_steps, 1, type_error=ValueError)
+    hom = _Homotopy(periodic, kinematics)
+    z, s = periodic.pack(), 0.0
+    f = hom.residual(z, s)
+    if not float(np.max(np.abs(f))) < step_tolerance:
+        raise WakeNewtonError(f"follow_kinematics: the start is not solved (|F| {np.max(np.abs(f)):.1e})")
+    dz, _ = counted_gmres(hom.jacobian(z, s, f), -hom.d_ds(z, s), gmres_tolerance, max_products)
+    weight = max(float(np.linalg.norm(dz)), 1e-12)
+    norm = math.hypot(float(np.linalg.norm(dz)), weight)
+    t_z, t_s = dz / norm, 1.0 / norm
+    h, steps, t0 = float(first_step) * weight, [], time.perf_counter()
+    while len(steps) < max_steps:
+        z_new, s_new, history = _corrector(hom, z + h * t_z, s + h * t_s, t_z, t_s, weight, step_tolerance,
+                                           newton_steps, gmres_tolerance, max_products)
+        if z_new is not None and s_new >= 1.0:
+            end = _land(hom, z, s, z_new, s_new, tolerance)
+            if end is not None:
+                return end, steps
+            z_new = None  # landing at s = 1 failed: a shorter step lands closer
+        if z_new is None:
+            h *= 0.5
+            if h < smallest_step * weight:
+                raise WakeNewtonError(f"follow_kinematics stopped at s = {s:.5f} after {len(steps)} steps: a step "
+                                      f"of {h / weight:.1e} did not converge (|F| {', '.join(f'{x:.1e}' for x in history)})")
+            continue
+        secant_z, secant_s = z_new - z, s_new - s
+        norm = math.hypot(float(np.linalg.norm(secant_z)), weight * secant_s)
+        t_z, t_s = secant_z / norm, secant_s / norm
+        steps.append(ArclengthStep(s=s_new, direction=weight * t_s, newton_steps=len(history) - 1,
+                                   residual=history[-1], step=norm / weight, elapsed=time.perf_counter() - t0))
+        if progress is not None:
+            progress(steps[-1])
+        z, s, t0 = z_new, s_new, time.perf_counter()
+        if len(history) - 1 <= 3:
+            h *= 1.5
+    raise WakeNewtonError(f"follow_kinematics: {max_steps} steps reached s = {s:.5f}, not 1")
+
+
+def _land(hom: _Homotopy, z0, s0, z1, s1, tolerance: float):
+    """The wake at s = 1 from the secant between (z0, s0) and (z1, s1 ≥ 1), finished
+    by Newton to `tolerance`; None if Newton does not converge."""
+    t = (1.0 - s0) / (s1 - s0)
+    guess = hom.periodic.with_problem(hom.problem(1.0), *hom.periodic.unpack(z0 + t * (z1 - z0)))
+    try:
+        guess.solve(tolerance=tolerance, max_steps=15)
+    except WakeNewtonError:
+        return None
+    return guess

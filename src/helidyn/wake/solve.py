@@ -68,7 +68,19 @@ from .relaxation import WakeConvergenceError, check_far_wake_velocity, relax_wak
 from .sequencing import interpolate_wake
 from .solution import WakeSolution, fit_linear_inflow
 
-__all__ = ["solve_wake"]
+__all__ = ["continue_wake", "solve_wake"]
+
+
+def _check_model_and_trims(model, **trims) -> None:
+    """`model` a Model and each of `trims` (by argument name) a TrimResult."""
+    from ..model import Model
+    from ..trim import TrimResult
+
+    if not isinstance(model, Model):
+        raise TypeError(f"model must be a helidyn.Model; got {type(model).__name__}")
+    for name, value in trims.items():
+        if not isinstance(value, TrimResult):
+            raise TypeError(f"{name} must be a helidyn.TrimResult (helidyn.trim); got {type(value).__name__}")
 
 
 def _check_arguments(model, trim_result, *, dpsi, turns, wake_tolerance, far_turns, extension_turns, relaxation,
@@ -76,13 +88,8 @@ def _check_arguments(model, trim_result, *, dpsi, turns, wake_tolerance, far_tur
                      cores=()):
     """Types and ranges of `solve_wake`'s main arguments, each error naming its argument."""
     from .._checks import count, positive
-    from ..model import Model
-    from ..trim import TrimResult
 
-    if not isinstance(model, Model):
-        raise TypeError(f"model must be a helidyn.Model; got {type(model).__name__}")
-    if not isinstance(trim_result, TrimResult):
-        raise TypeError(f"trim_result must be a helidyn.TrimResult (helidyn.trim); got {type(trim_result).__name__}")
+    _check_model_and_trims(model, trim_result=trim_result)
     positive("dpsi", dpsi, unit=" [rad]")
     count("turns", turns, 1)
     count("far_turns", far_turns, 0)
@@ -465,9 +472,24 @@ def solve_wake(
             f"{changes[-1]:.2e} (tolerance {circulation_tolerance:.1e}); changes: {', '.join(f'{c:.1e}' for c in changes[-5:])}",
             history,
         )
-    # ------------------------------------------------------------ results
+    return _solution(model, trim_result, problem, system, geometry, gamma_el, loads, options=options,
+                     history=history, changes=changes, iterations=iterations, elapsed=time.perf_counter() - t0,
+                     peak=last_peak[0], near_wake_inflow=lam_mean)
+
+
+def _solution(model, trim_result, problem: WakeProblem, system, geometry, gamma_el, loads, *, options: dict,
+              history, changes, iterations: int, elapsed: float, peak, near_wake_inflow: float) -> WakeSolution:
+    """The `WakeSolution` of a converged wake: nodes `geometry` (n_ψ, n_tr, n_ζ, 3) [m]
+    of the reference blade, its bound circulation `gamma_el` (n_ψ, n_a) [m²/s], the
+    `WakeSystem` built from it and the blade `loads` with the wake's inflow."""
+    rm, grid, kin = model.rotor, problem.grid, problem.kinematics
+    R, Om, nb, n_psi = rm.radius, rm.omega, rm.n_blades, problem.grid.n_psi
+    blade_idx = problem.blade_index
+    lam_w, v_el = problem.element_inflow(system, geometry)
+    lam_all, _ = problem.blade_inflow(lam_w)
+    rc0, viscosity = problem.initial_core_radius, problem.viscosity
     tip_vortex = geometry[:, 0][blade_idx.T]  # (Nb, n_ψ, n_ζ, 3)
-    root = geometry[:, 1][blade_idx.T] if root_vortex else None
+    root = geometry[:, 1][blade_idx.T] if problem.root_vortex else None
     k = np.arange(grid.n_zeta - 1)
     strength = system.gamma[(np.arange(n_psi)[:, None] - k) % n_psi, 0]
     cores = core_radius((k + 0.5) * grid.dpsi, strength, Om, rc0, viscosity=viscosity)
@@ -490,7 +512,7 @@ def solve_wake(
         radius=R,
         omega=Om,
         dpsi=grid.dpsi,
-        turns=turns,
+        turns=int(options["turns"]),
         psi=grid.psi,
         wake_age=grid.zeta,
         tip_vortex=tip_vortex,
@@ -515,11 +537,116 @@ def solve_wake(
         rms_history=np.array(history),
         circulation_history=np.array(changes),
         wake_iterations=iterations,
-        elapsed=time.perf_counter() - t0,
+        elapsed=elapsed,
         options=options,
-        peak_elements=np.asarray(last_peak[0]),
-        near_wake_inflow=lam_mean,
+        peak_elements=np.asarray(peak),
+        near_wake_inflow=near_wake_inflow,
     )
+
+
+def continue_wake(model, wake: WakeSolution, wake_trim, trim_result, *, max_steps: int = 2000,
+                  progress: bool = True) -> WakeSolution:
+    """The wake of `trim_result` followed from `wake`, the wake of another trim, by
+    pseudo-arclength continuation (`helidyn.wake.continuation.follow_kinematics`).
+
+    The settings are the wake's own (its ``options``: grid, cores, closure); the
+    blade kinematics go from `wake_trim`'s to `trim_result`'s along the blend of
+    their states and controls, and the branch of periodic wakes is followed through
+    the folds where a solve from the helix or a warm start stalls. A wake not solved
+    to the periodic equations' tolerance (relaxed only) is first finished by Newton.
+
+    Measured (UH-60A, 15° grid, 2 free + 2 far turns, `physical_core_wake_options`):
+    the wake at 80 kt (μ = 0.186), where `solve_wake` stalls at |F|∞ 0.09, followed
+    from μ = 0.2 (see `follow_kinematics` and `helidyn.wake.continuation`).
+
+    Parameters
+    ----------
+    model : Model
+    wake : WakeSolution
+        Solved by `solve_wake` (or this function) for `wake_trim`.
+    wake_trim, trim_result : TrimResult
+        The trims of the start and of the target (same model).
+    max_steps : int
+        Arclength steps allowed.
+    progress : bool
+        Show the homotopy parameter reached (tqdm).
+
+    Returns
+    -------
+    WakeSolution
+        Its ``options`` are the wake's; ``elapsed`` the continuation's wall time [s];
+        no relaxation history (``rms_history`` empty).
+
+    Raises
+    ------
+    TypeError, ValueError
+        If an argument is of the wrong type or `wake` is not of `model`'s aircraft.
+    WakeConvergenceError
+        If the continuation stops (the message gives the homotopy parameter reached).
+    """
+    from .._checks import count
+    from .continuation import follow_kinematics
+
+    _check_model_and_trims(model, wake_trim=wake_trim, trim_result=trim_result)
+    count("max_steps", max_steps, 1)
+    if not isinstance(wake, WakeSolution):
+        raise TypeError(f"wake must be a WakeSolution; got {type(wake).__name__}")
+    if wake.aircraft != model.aircraft.name:
+        raise ValueError(f"wake is of the {wake.aircraft}, model of the {model.aircraft.name}")
+    t0 = time.perf_counter()
+    rates = wake.options.get("rates")
+    start = PeriodicWake.of_solution(model, wake, blade_kinematics(model, wake_trim, wake.psi, rates=rates))
+    target = blade_kinematics(model, trim_result, wake.psi, rates=rates)
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=1.0, desc="wake continuation", leave=False, bar_format="{l_bar}{bar}| s = {n:.4f}")
+    try:
+        tolerance = float(wake.options.get("newton_tolerance", 1e-9))
+        start = _with_peaks_of(start, _trim_peaks(model, start.problem.with_kinematics(target)), tolerance)
+
+        def show(step):
+            if bar is not None:
+                bar.n = min(max(step.s, 0.0), 1.0)
+                bar.refresh()
+
+        end, steps = follow_kinematics(start, target, tolerance=tolerance, max_steps=max_steps, progress=show)
+    except WakeNewtonError as err:
+        raise WakeConvergenceError(f"wake continuation: {err}", []) from None
+    finally:
+        if bar is not None:
+            bar.close()
+    problem = end.problem
+    system, _ = problem.system(end.circulation, end.near_wake_inflow, previous_peak=end.peak)
+    lam_w, _ = problem.element_inflow(system, end.geometry)
+    loads = problem.loads(lam_w, problem.blade_inflow(lam_w))
+    return _solution(model, trim_result, problem, system, end.geometry, end.circulation, loads,
+                     options=dict(wake.options), history=[], changes=[0.0], iterations=0,
+                     elapsed=time.perf_counter() - t0, peak=end.peak, near_wake_inflow=end.near_wake_inflow)
+
+
+def _trim_peaks(model, problem: WakeProblem) -> np.ndarray:
+    """The peak elements `solve_wake` rolls up at for `problem`'s kinematics: those of
+    the trim's own bound circulation (held from there on with `peak_hysteresis`)."""
+    kin = problem.kinematics
+    gamma = bound_circulation(model, element_loads(model, kin.y, kin.u, kin.psi))[:, 0, :]
+    return problem.system(gamma, 0.0)[1]
+
+
+def _with_peaks_of(periodic: PeriodicWake, peak, tolerance: float) -> PeriodicWake:
+    """`periodic` solved to `tolerance` with the roll-up's peak elements `peak` (Newton,
+    then pseudo-transient continuation, from its present unknowns)."""
+    peak = np.asarray(peak, dtype=int)
+    if not np.array_equal(peak, periodic.peak):
+        periodic = PeriodicWake(periodic.problem, periodic.geometry, periodic.circulation,
+                                periodic.near_wake_inflow, peak)
+    if not float(np.max(np.abs(periodic.residual(periodic.pack())))) < tolerance:
+        try:
+            periodic.solve(tolerance=tolerance, max_steps=15)
+        except WakeNewtonError:
+            periodic.solve(tolerance=tolerance, method="continuation", max_steps=200)
+    return periodic
 
 
 def _check_coarse_grid(coarse_dpsi, dpsi: float, newton: bool, core_continuation) -> None:
