@@ -12,13 +12,14 @@ failure in the last column.
 
     python studies/wake_convergence.py [--aircraft uh60a,bo105] [--mu 0.05,0.1,...]
         [--grids 15:2:2,10:2:2] [--merging/--no-merging] [--continuation CHORDS]
-        [--far-wake trailer|tip] [--coarse DEG] [--smoke] [--out DIR]
+        [--far-wake trailer|tip] [--coarse DEG] [--root-core CHORDS] [--smoke] [--out DIR]
 
 ``--continuation 0.3``: solve each wake first with a 0.3-chord core and follow it down
 to the physical core (`helidyn.wake.continuation`). ``--far-wake tip``: every
 trailer's far wake convected with the tip vortex's end velocity instead of its own.
 ``--coarse 15``: grids finer than 15° start from the wake solved on the 15° grid
-(`helidyn.wake.sequencing`).
+(`helidyn.wake.sequencing`). ``--root-core 0.1``: the root vortex on the tip
+vortex's 0.1-chord core instead of its own half chord (the default).
 
 A grid is Δψ[deg]:free turns:far turns. Writes wake_convergence.csv and
 wake_convergence.pdf (the table; the relaxation's RMS histories; λ0 over Pitt–Peters'
@@ -47,7 +48,7 @@ from helidyn.wake import PeriodicWake, WakeConvergenceError, physical_core_wake_
 from helidyn.wake.circulation import blade_kinematics
 
 COLUMNS = ("aircraft", "mu", "dpsi_deg", "free_turns", "far_turns", "merging", "far_wake", "coarse_dpsi_deg",
-           "continuation_chords",
+           "continuation_chords", "root_core_chords",
            "relaxation_iterations",
            "relaxation_rms", "rms", "circulation_change", "time_s", "lambda0", "lambda0_pp",
            "kx", "kx_drees", "ct", "failure")
@@ -89,19 +90,20 @@ def drees_kx(mu: float, lam: float) -> float:
 
 
 def run_case(model, trim_result, mu, grid, merging: bool, continuation: float | None = None,
-             far_wake: str = "trailer", coarse: float | None = None) -> dict:
+             far_wake: str = "trailer", coarse: float | None = None, root_core: float = 0.5) -> dict:
     """One row of the table (see the module notes); `continuation` the start core
-    [chords] of a core continuation, or None; `far_wake` the far-wake closure and
-    `coarse` the Δψ [deg] of grid sequencing (`physical_core_wake_options`'
-    `far_wake_velocity` and `coarse_dpsi_deg`)."""
+    [chords] of a core continuation, or None; `far_wake` the far-wake closure,
+    `coarse` the Δψ [deg] of grid sequencing and `root_core` the root vortex's r_c0
+    [chords] (`physical_core_wake_options`' `far_wake_velocity`, `coarse_dpsi_deg`
+    and `root_core`)."""
     dpsi, free, far = grid
     options = physical_core_wake_options(model, dpsi_deg=dpsi, free_turns=free, far_turns=far,
                                          continuation_core=continuation, far_wake_velocity=far_wake,
-                                         coarse_dpsi_deg=coarse)
+                                         coarse_dpsi_deg=coarse, root_core=root_core)
     options["vortex_merging"] = merging
     row = dict(aircraft=model.aircraft.name, mu=mu, dpsi_deg=dpsi, free_turns=free, far_turns=far, merging=merging,
                far_wake=far_wake, coarse_dpsi_deg="" if options["coarse_dpsi"] is None else coarse,
-               continuation_chords="" if continuation is None else continuation)
+               continuation_chords="" if continuation is None else continuation, root_core_chords=root_core)
     t0 = time.perf_counter()
     try:
         sol = solve_wake(model, trim_result, progress=False, **options)
@@ -186,6 +188,8 @@ def figures(rows: list[dict]) -> list:
         "",
         "grid: dpsi, free + far-wake turns. from: the start core of a core continuation (chords), '-' for none.",
         "far wake: convected with " + ", ".join(sorted({_far_wake_text(r) for r in rows})) + ".",
+        "root vortex core r_c0: " + ", ".join(sorted({f"{r['root_core_chords']:g}" for r in rows})) + " chord"
+        " (tip vortex: 0.1 chord).",
         *sorted({_sequencing_text(r) for r in rows}),
         "relax, its RMS: relaxation iterations before the pseudo-transient continuation and their last",
         "RMS(dr)/R. RMS, dGamma: the converged wake's RMS(dr)/R of one predictor-corrector pass and",
@@ -247,6 +251,8 @@ def main(argv=None) -> int:
                         help="far wake convected with each trailer's own end velocity (default) or the tip vortex's")
     parser.add_argument("--coarse", type=float, default=None, metavar="DEG",
                         help="start finer grids from the wake solved on this grid [deg] (default: from the helix)")
+    parser.add_argument("--root-core", type=float, default=0.5, metavar="CHORDS",
+                        help="initial core of the root vortex [chords] (default 0.5)")
     parser.add_argument("--smoke", action="store_true", help="one case (UH-60A, mu 0.2, 15 deg, 1 free turn)")
     parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[1] / "reports")
     args = parser.parse_args(argv)
@@ -259,6 +265,8 @@ def main(argv=None) -> int:
             raise ValueError(f"--continuation must exceed the physical core's 0.1 chord; got {args.continuation:g}")
         if args.coarse is not None and not args.coarse > 0.0:
             raise ValueError(f"--coarse must be a positive grid step [deg]; got {args.coarse:g}")
+        if not args.root_core > 0.0:
+            raise ValueError(f"--root-core must be a positive core radius [chords]; got {args.root_core:g}")
     except ValueError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
@@ -271,7 +279,8 @@ def main(argv=None) -> int:
         for mu in mus:
             tr = trim(model, FlightCondition(speed=mu * model.omega * model.rotor.radius))
             for grid in grids:
-                row = run_case(model, tr, mu, grid, args.merging, args.continuation, args.far_wake, args.coarse)
+                row = run_case(model, tr, mu, grid, args.merging, args.continuation, args.far_wake, args.coarse,
+                               args.root_core)
                 print(_line(row), flush=True)
                 rows.append(row)
     path = args.out / "wake_convergence.csv"

@@ -19,6 +19,8 @@ from helidyn.wake.merging import (CRITICAL_CORE_RATIO, LAMB_OSEEN_PEAK_RADIUS, L
 from helidyn.wake.problem import WakeProblem
 from helidyn.wake.relaxation import WakeConvergenceError
 
+CHORD = 0.527304  # UH-60A blade chord [m] (1.73 ft)
+
 
 def test_lamb_oseen_peak_radius():
     """The Lamb–Oseen swirl v ∝ (1 − exp(−r²/a²))/r peaks at r = 1.1209 a (to 1e-4):
@@ -157,19 +159,23 @@ def test_bo105_low_speed_wake_converges_with_two_far_turns(bo105_model):
 
 
 @pytest.mark.slow
-def test_uh60a_80_kt_wake_with_two_free_turns_converges(uh60a_model, uh60a_trims):
-    """Opt-in (about 80 s). The UH-60A at 80 kt (μ = 0.186), `physical_core_wake_options`
-    on the 15° grid with two free and two far turns: with the far wake convected with
-    the tip vortex's end velocity (`far_wake_velocity="tip"`) it converges (|F|∞ < 1e-9,
-    measured in 72 s), where with each trailer's own end velocity the residual sits in
-    the root vortex's far wake and the continuation stalls at |F|∞ 0.09. Its inflow passes the checks above: λ0
-    within 15 % of Pitt–Peters' (measured −1 %), C_T within 10 % of the trim's."""
+@pytest.mark.parametrize("far_wake", ["trailer", "tip"])
+def test_uh60a_80_kt_wake_with_two_free_turns_converges(uh60a_model, uh60a_trims, far_wake):
+    """Opt-in (about a minute each). The UH-60A at 80 kt (μ = 0.186),
+    `physical_core_wake_options` on the 15° grid with two free and two far turns, the
+    root vortex on its own half-chord core: it converges (|F|∞ < 1e-9) with either
+    far-wake closure (measured: each trailer's own end velocity 37 s, the tip vortex's
+    FILL s), where with the root vortex on the tip's 0.1-chord core and each trailer's
+    far wake the continuation stalls at |F|∞ 0.09 (the branch from μ = 0.2 folds at
+    μ = 0.1896, `helidyn.wake.continuation`). Its inflow passes the checks above: λ0
+    within 15 % of Pitt–Peters' (measured 0 %), C_T within 10 % of the trim's."""
     tr = uh60a_trims[80]
     options = physical_core_wake_options(uh60a_model, dpsi_deg=15.0, free_turns=2, far_turns=2,
-                                         far_wake_velocity="tip")
+                                         far_wake_velocity=far_wake)
     sol = solve_wake(uh60a_model, tr, progress=False, **options)
     assert sol.circulation_history[-1] == 0.0  # finished by the continuation
-    assert sol.options["far_wake_velocity"] == "tip"
+    assert sol.options["far_wake_velocity"] == far_wake
+    assert sol.options["root_core_radius"] == pytest.approx(0.5 * CHORD)
     lam_pp = float(state_at(tr, 0.0)[0][uh60a_model.layout.inflow_slice][0])
     kin = blade_kinematics(uh60a_model, tr, sol.psi)
     ct = float(element_loads(uh60a_model, kin.y, kin.u, kin.psi).thrust_coefficients[:, 0].mean())
@@ -196,6 +202,10 @@ def test_physical_core_wake_options(uh60a_model):
     sequencing; bad grids and an unknown far-wake closure named."""
     opts = physical_core_wake_options(uh60a_model, dpsi_deg=15.0, free_turns=2, far_turns=1)
     assert opts["vortex_merging"] and "initial_core_radius" not in opts
+    assert opts["root_core_radius"] == pytest.approx(0.5 * CHORD)
+    assert physical_core_wake_options(uh60a_model, root_core=None)["root_core_radius"] is None
+    with pytest.raises(ValueError, match="root_core"):
+        physical_core_wake_options(uh60a_model, root_core=-0.5)
     assert opts["far_wake_velocity"] == "trailer" and opts["coarse_dpsi"] is None
     assert (opts["turns"], opts["far_turns"]) == (3, 1)
     assert opts["dpsi"] == pytest.approx(math.radians(15.0))
@@ -214,5 +224,7 @@ def test_core_radii_are_checked(uh60a_model, uh60a_trims):
         solve_wake(uh60a_model, uh60a_trims[80], near_wake_core_radius=-0.1, progress=False)
     with pytest.raises(ValueError, match="initial_core_radius"):
         solve_wake(uh60a_model, uh60a_trims[80], initial_core_radius=0.0, progress=False)
+    with pytest.raises(ValueError, match="root_core_radius"):
+        solve_wake(uh60a_model, uh60a_trims[80], root_core_radius=-0.2, progress=False)
     with pytest.raises(ValueError, match="far_wake_velocity must be 'trailer' or 'tip'"):
         solve_wake(uh60a_model, uh60a_trims[80], far_wake_velocity="root", progress=False)

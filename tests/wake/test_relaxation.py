@@ -114,3 +114,31 @@ def test_far_wake_velocity_per_trailer_or_the_tips():
         np.testing.assert_allclose(own[:, t, nf:], np.broadcast_to(own_end, own[:, t, nf:].shape))
         np.testing.assert_allclose(tip[:, t, nf:], np.broadcast_to(tip_end, tip[:, t, nf:].shape))
     assert np.max(np.abs(own[:, 1, nf - 1].mean(axis=0) - own[:, 0, nf - 1].mean(axis=0))) > 0.1  # [m/s]
+
+
+def test_root_vortex_core_of_its_own():
+    """With `root_core_initial` the root vortex's segments grow from their own r_c0 by
+    the same Ramasamy–Leishman law (r_c² = r_c0² + 4αδνζ/Ω) and the tip vortex's keep
+    theirs; the blade elements see both through at least the interaction core. Without
+    it both start from `core_initial`."""
+    from dataclasses import replace
+
+    from helidyn.wake.geometry import core_radius
+
+    s = _system(gamma=16.0)
+    psi = s.grid.psi
+    root = np.stack([0.3 * R * np.cos(psi), 0.3 * R * np.sin(psi), 0.0 * psi], axis=-1)[:, None, :]
+    s = replace(s, release=np.concatenate([s.release, root], axis=1), gamma=np.concatenate([s.gamma, -s.gamma], axis=1))
+    geometry = rigid_helix(s, 10.0)
+    n_seg = s.extended(geometry).shape[2] - 1
+    age = (np.arange(n_seg) + 0.5) * s.grid.dpsi
+    for root_core, element_core in ((None, None), (0.25, None), (0.25, 0.4), (0.25, 0.1)):
+        t = replace(s, root_core_initial=root_core, element_core=element_core)
+        for for_elements in (False, True):
+            core = t.segments(geometry, for_elements=for_elements)[3].reshape(s.grid.n_psi, 4, 2, n_seg)
+            starts = [0.05, 0.05 if root_core is None else root_core]
+            if for_elements and element_core is not None:
+                starts = [max(c, element_core) for c in starts]
+            for trailer, rc0 in enumerate(starts):
+                np.testing.assert_allclose(core[:, :, trailer], np.broadcast_to(core_radius(age, 16.0, OM, rc0),
+                                                                                core[:, :, trailer].shape), rtol=1e-12)

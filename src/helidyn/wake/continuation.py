@@ -46,6 +46,27 @@ to 0.330 chord, down to 0.326 and up past 0.36 chord: the periodic wakes of that
 branch do not reach the physical core. The fold belongs to the wake with one far
 turn: with two far turns (2 + 2 on the same grid) the same case converges directly,
 in 32 s (λ0 0.0423 against Pitt–Peters' 0.0390).
+
+**Pseudo-arclength continuation in the kinematics** (`follow_kinematics`,
+`helidyn.continue_wake`) follows the periodic wake from one trim's kinematics to
+another's (e.g. from one advance ratio to the next) along the blend κ(s) of the two,
+through folds where s turns back. It maps why the physical-core wake of
+`physical_core_wake_options` fails at isolated advance ratios (UH-60A, 15° grid,
+2 + 2 turns, the root vortex on the tip vortex's 0.1-chord core): from μ = 0.2
+towards 80 kt (μ = 0.186, where the solve from the helix stalls) with each trailer's
+far wake, the branch runs with ds/dh 0.9 down to s = 0.71, then turns back and forth
+seven times (ds/dh changing sign) between s = 0.711 and 0.7408, the largest s reached
+in two runs (forward and central ∂F/∂s, 121 and 123 accepted steps, 8 and 15
+minutes) to five digits: a fold at μ = 0.1896 that the branch from μ = 0.2 does not
+pass. Along the snake the root vortex's second free turn changes shape by up to
+0.24 R (its far wake with it) while the tip vortex moves 0.04 R and Γ by 0.2 %: a
+nearly neutral mode of the root vortices. With the far wake on the tip vortex's end
+velocity, from μ = 0.175 towards 0.18 the branch slows to ds/dh 0.09 at s = 0.5 in
+the same mode (the root vortex's second turn, 0.16 R); from 0.15 towards 0.125 it
+folds back at s = 0.323 (μ = 0.142). So the holes are advance ratios that the
+branches from both sides do not reach. The root vortex's own core
+(`solve_wake`'s `root_core_radius`) is the cure `physical_core_wake_options`
+measures.
 """
 
 from __future__ import annotations

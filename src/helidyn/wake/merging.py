@@ -100,7 +100,7 @@ def node_pair_cores(system, n_segments_per_line: int, n_segments: int) -> PairCo
     k = np.arange(nf)
     released = (np.arange(n_psi)[:, None] - k[None, :]) % n_psi
     strength = np.moveaxis(system.gamma[released], -1, 1)  # (n_ψ, n_tr, n_free)
-    point_core = core_radius(k * g.dpsi, strength, system.omega, system.core_initial, viscosity=system.viscosity)
+    point_core = core_radius(k * g.dpsi, strength, system.omega, system.initial_cores(), viscosity=system.viscosity)
     point_key = np.arange(ntr)[:, None] * LINE_KEY + k[None, :]  # line t of blade 0
     n_lines = g.n_blades * ntr
     ks = np.arange(n_segments_per_line) + 0.5

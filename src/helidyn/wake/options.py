@@ -74,21 +74,41 @@ def forward_flight_wake_options(model, *, fine: bool = False, core: float | None
 
 def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int = 2, far_turns: int = 2,
                                continuation_core: float | None = None, far_wake_velocity: str = "trailer",
-                               coarse_dpsi_deg: float | None = None) -> dict:
+                               coarse_dpsi_deg: float | None = None, root_core: float | None = 0.5) -> dict:
     """Forward-flight free-wake settings with the physical core and vortex merging.
 
     The free vortices keep `solve_wake`'s physical core (Vatistas n = 2, 0.1 chord,
     Ramasamy–Leishman growth) and see each other through the merging core
     (`helidyn.wake.merging`); the near-wake sheet has the bound vortices' half-chord
-    core and the blade elements see the free vortices through a one-chord
+    core, the root vortex a half-chord initial core of its own (`root_core`), and the
+    blade elements see the free vortices through a one-chord
     vortex–blade interaction core; the roll-up's peak elements are held at the trim's
     (`peak_hysteresis=1`); 300 relaxation iterations in the first pass, then
     pseudo-transient continuation on the periodic wake equations to |F|∞ < 1e-9
     (`newton_method="continuation"`, at most 200 steps).
 
+    The root vortex stands for the inboard trailed vorticity, rolled up from half the
+    span (a diffuse vortex, like the near-wake sheet it continues), not for a
+    concentrated tip vortex. On the tip vortex's 0.1-chord core it carries a nearly
+    neutral mode of the periodic wake: following the branch of wakes in μ
+    (`helidyn.wake.continuation.follow_kinematics`) from μ = 0.2 towards 80 kt, the
+    branch folds back at μ = 0.1896 and snakes there while the root vortex's second
+    free turn changes shape by up to 0.24 R and the tip vortex by 0.04 R
+    (`helidyn.wake.continuation`); those folds are the holes below.
+
     `studies/wake_convergence.py` measures where it converges (2 cores):
 
-    * 15° grid, two free and two far-wake turns: both aircraft at μ = 0.05, 0.1, 0.15,
+    * With the root vortex's half-chord core (the default), 15° grid, two free and two
+      far-wake turns: the UH-60A at 16 of the 17 advance ratios from 0.05 to 0.35
+      (6–98 s), failing only at 0.125 (|F|∞ 0.016); it converges at 0.12, 80 kt
+      (37 s, λ0 0.0145 against Pitt–Peters' 0.0145, k_x 1.58) and 0.28, holes of the
+      0.1-chord root vortex. The Bo105 at all nine tried (0.05, 0.1, 0.12, 0.15, 0.186,
+      0.2, 0.25, 0.3, 0.35; 6–43 s). Against the 0.1-chord root vortex (tip closure,
+      where both converge) λ0 moves by 0.4–2.5 % at μ ≥ 0.1 (the blade elements see
+      the wake through their one-chord core), by 8 % at 0.05 (0.0448 against 0.0415;
+      the two closures differ by 5.5 % there too).
+    * With the root vortex on the tip's 0.1-chord core (``root_core=None``), 15° grid,
+      two free and two far-wake turns: both aircraft at μ = 0.05, 0.1, 0.15,
       0.2, 0.3 and 0.35, the UH-60A in 25–116 s, the Bo105 in 21–417 s. Between them
       the UH-60A has point holes: of 17 advance ratios from 0.05 to 0.35 it fails at
       0.12, 0.125, 0.186 (80 kt: the continuation stalls at |F|∞ 0.09) and 0.28 and
@@ -147,6 +167,9 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
         On a grid finer than this Δψ [deg], solve the wake on it first and start from
         that wake interpolated (`solve_wake`'s `coarse_dpsi`, grid sequencing); None
         (default): from the helix. Not with `continuation_core`.
+    root_core : float or None
+        r_c0 of the root vortex [chords] (`solve_wake`'s `root_core_radius`), default
+        0.5; None: the tip vortex's physical core.
 
     Returns
     -------
@@ -161,6 +184,8 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
     if continuation_core is not None:
         positive("continuation_core", continuation_core, unit=" [chords]")
     check_far_wake_velocity(far_wake_velocity)
+    if root_core is not None:
+        positive("root_core", root_core, unit=" [chords]")
     if coarse_dpsi_deg is not None:
         positive("coarse_dpsi_deg", coarse_dpsi_deg, unit=" [deg]")
     sequenced = coarse_dpsi_deg is not None and float(coarse_dpsi_deg) > float(dpsi_deg) and continuation_core is None
@@ -171,7 +196,8 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
             "element_core_radius": chord, "peak_hysteresis": 1.0, "relaxation": 0.25, "circulation_relaxation": 0.5,
             "max_iterations": 300, "newton": True, "newton_method": "continuation", "newton_start": 1.0,
             "newton_steps": 200, "coarse_dpsi": math.radians(float(coarse_dpsi_deg)) if sequenced else None,
-            "core_continuation": None if continuation_core is None else float(continuation_core) * chord}
+            "core_continuation": None if continuation_core is None else float(continuation_core) * chord,
+            "root_core_radius": None if root_core is None else float(root_core) * chord}
 
 
 def trim_wake_options(model, speed: float) -> dict:

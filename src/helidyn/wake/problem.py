@@ -64,6 +64,8 @@ class WakeProblem:
         As for `helidyn.solve_wake`.
     near_wake_core_radius : float or None
         Core radius of the near-wake sheet's trailers [m]; None: `initial_core_radius`.
+    root_core_radius : float or None
+        r_c0 of the root vortex [m]; None: `initial_core_radius`.
     """
 
     model: object
@@ -83,6 +85,7 @@ class WakeProblem:
     vortex_merging: bool = False
     near_wake_core_radius: float | None = None
     far_wake_velocity: str = "trailer"
+    root_core_radius: float | None = None
 
     @classmethod
     def build(cls, model, kinematics: BladeKinematics, *, dpsi: float, turns: int, far_turns: int,
@@ -110,7 +113,8 @@ class WakeProblem:
         return cls.build(model, kinematics, **{k: options[k] for k in keys},
                          vortex_merging=bool(options.get("vortex_merging", False)),
                          near_wake_core_radius=options.get("near_wake_core_radius"),
-                         far_wake_velocity=options.get("far_wake_velocity", "trailer"))
+                         far_wake_velocity=options.get("far_wake_velocity", "trailer"),
+                         root_core_radius=options.get("root_core_radius"))
 
     def with_kinematics(self, kinematics: BladeKinematics) -> "WakeProblem":
         """The same problem for other blade kinematics (a perturbed trim)."""
@@ -179,7 +183,7 @@ class WakeProblem:
                             free_stream=kin.free_stream, rates=kin.rates, blade_segments=node_set,
                             element_segments=elem_set, near_ages=self.near_ages, viscosity=self.viscosity,
                             kernel=self.kernel, element_core=self.element_core_radius, merging=self.vortex_merging,
-                            far_wake_velocity=self.far_wake_velocity)
+                            far_wake_velocity=self.far_wake_velocity, root_core_initial=self.root_core_radius)
         return system, peak
 
     def element_inflow(self, system: WakeSystem, geometry: np.ndarray):

@@ -97,6 +97,8 @@ class WakeSystem:
         Strength trailed at ψ_j [m²/s] (tip: the peak bound circulation).
     core_initial : float
         r_c0 [m].
+    root_core_initial : float or None
+        r_c0 of the root vortex (trailer 1) [m]; None: `core_initial`.
     free_stream : ndarray, shape (3,)
         Air velocity relative to the hub, hub axes [m/s].
     rates : ndarray, shape (3,)
@@ -152,10 +154,22 @@ class WakeSystem:
     element_core: float | None = None
     merging: bool = False
     far_wake_velocity: str = "trailer"
+    root_core_initial: float | None = None
 
     @property
     def n_trailers(self) -> int:
         return self.gamma.shape[1]
+
+    def initial_cores(self, for_elements: bool = False) -> np.ndarray:
+        """r_c0 of each trailer, shape (n_tr, 1) [m]: `core_initial`, the root vortex's
+        `root_core_initial` where given; as the blade elements see them, at least
+        `element_core`."""
+        cores = np.full((self.n_trailers, 1), float(self.core_initial))
+        if self.root_core_initial is not None and self.n_trailers > 1:
+            cores[1] = float(self.root_core_initial)
+        if for_elements and self.element_core is not None:
+            cores = np.maximum(cores, float(self.element_core))
+        return cores
 
     # ------------------------------------------------------------------ geometry
     def extended(self, geometry: np.ndarray) -> np.ndarray:
@@ -197,14 +211,11 @@ class WakeSystem:
         src = (idx[:, :, None] - k) % g.n_psi  # release time of segment k, (n_ψ, Nb, nseg)
         gam = np.moveaxis(self.gamma[src], -1, 2)  # (n_ψ, Nb, n_tr, nseg)
         extra = self.blade_segments
-        rc0 = self.core_initial
-        if for_elements:
-            if self.element_segments is not None:
-                gam = np.where(k < self.near_ages, 0.0, gam)
-                extra = self.element_segments
-            if self.element_core is not None:
-                rc0 = max(rc0, float(self.element_core))
-        core = core_radius((k + 0.5) * g.dpsi, gam, self.omega, rc0, viscosity=self.viscosity)
+        if for_elements and self.element_segments is not None:
+            gam = np.where(k < self.near_ages, 0.0, gam)
+            extra = self.element_segments
+        core = core_radius((k + 0.5) * g.dpsi, gam, self.omega, self.initial_cores(for_elements),
+                           viscosity=self.viscosity)  # trailer axis −2 of gam
         starts = nodes[..., :-1, :].reshape(g.n_psi, -1, 3)
         ends = nodes[..., 1:, :].reshape(g.n_psi, -1, 3)
         gam = gam.reshape(g.n_psi, -1)

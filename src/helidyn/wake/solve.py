@@ -124,6 +124,7 @@ def solve_wake(
     near_wake_core_radius: float | None = None,
     rollup_station: float | None = None,
     root_vortex: bool = True,
+    root_core_radius: float | None = None,
     circulation_loop: bool = True,
     circulation_tolerance: float = 1e-3,
     circulation_relaxation: float = 0.3,
@@ -199,6 +200,12 @@ def solve_wake(
     root_vortex : bool
         Roll the inboard trailed vorticity up into a free root vortex (−Γ_p); without
         it the inboard sheet ends with the near wake.
+    root_core_radius : float, optional
+        r_c0 of the root vortex [m] (grown by the same law); default
+        `initial_core_radius`. The root vortex stands for the inboard trailed
+        vorticity rolled up from half the span, a diffuse vortex rather than the tip's
+        concentrated one (see `helidyn.wake.physical_core_wake_options` for what it
+        changes).
     circulation_loop : bool
         Iterate the bound circulation with the wake's inflow (Theodore 2000, Fig. 3.4); False:
         one wake of the circulation with the trim's own inflow (`bound_circulation`
@@ -331,6 +338,7 @@ def solve_wake(
                      cores=(("initial_core_radius", initial_core_radius), ("bound_core_radius", bound_core_radius),
                             ("element_core_radius", element_core_radius),
                             ("near_wake_core_radius", near_wake_core_radius),
+                            ("root_core_radius", root_core_radius),
                             ("core_continuation", core_continuation)))
     if core_continuation is not None and not newton:
         raise ValueError("core_continuation needs newton=True (each step is a Newton–Krylov solve)")
@@ -364,6 +372,7 @@ def solve_wake(
                                 root_vortex=root_vortex, bound_vortex=bound_vortex, viscosity=viscosity,
                                 kernel=kernel, vortex_merging=bool(vortex_merging),
                                 far_wake_velocity=far_wake_velocity,
+                                root_core_radius=None if root_core_radius is None else float(root_core_radius),
                                 near_wake_core_radius=None if near_wake_core_radius is None else float(near_wake_core_radius))
     n_psi = grid.n_psi
     blade_idx = problem.blade_index
@@ -402,6 +411,7 @@ def solve_wake(
                    circulation_loop=circulation_loop, circulation_tolerance=circulation_tolerance,
                    circulation_relaxation=circulation_relaxation, kernel=kernel, vortex_merging=bool(vortex_merging),
                    far_wake_velocity=far_wake_velocity, near_wake_core_radius=problem.near_wake_core_radius,
+                   root_core_radius=problem.root_core_radius,
                    element_core_radius=rce, inflow_harmonics=inflow_harmonics, peak_hysteresis=peak_hysteresis,
                    newton=newton, newton_start=newton_start, newton_tolerance=newton_tolerance,
                    newton_method=newton_method, newton_steps=newton_steps,
@@ -552,8 +562,12 @@ def continue_wake(model, wake: WakeSolution, wake_trim, trim_result, *, max_step
     The settings are the wake's own (its ``options``: grid, cores, closure); the
     blade kinematics go from `wake_trim`'s to `trim_result`'s along the blend of
     their states and controls, and the branch of periodic wakes is followed through
-    the folds where a solve from the helix or a warm start stalls. A wake not solved
-    to the periodic equations' tolerance (relaxed only) is first finished by Newton.
+    the folds where a solve from the helix or a warm start stalls. The roll-up's
+    peak elements are those `solve_wake` holds for the target (of its trim's own
+    circulation): they are taken at the start and the start solved again with them
+    (Newton, then pseudo-transient continuation), or where that fails the branch is
+    followed with the start's and they are taken at the end. A start not solved to
+    the periodic equations' tolerance (relaxed only) is solved the same way first.
 
     Measured (UH-60A, 15° grid, 2 free + 2 far turns, `physical_core_wake_options`):
     the wake at 80 kt (μ = 0.186), where `solve_wake` stalls at |F|∞ 0.09, followed
@@ -604,14 +618,20 @@ def continue_wake(model, wake: WakeSolution, wake_trim, trim_result, *, max_step
         bar = tqdm(total=1.0, desc="wake continuation", leave=False, bar_format="{l_bar}{bar}| s = {n:.4f}")
     try:
         tolerance = float(wake.options.get("newton_tolerance", 1e-9))
-        start = _with_peaks_of(start, _trim_peaks(model, start.problem.with_kinematics(target)), tolerance)
+        peak = _trim_peaks(model, start.problem.with_kinematics(target))
 
         def show(step):
             if bar is not None:
                 bar.n = min(max(step.s, 0.0), 1.0)
                 bar.refresh()
 
-        end, steps = follow_kinematics(start, target, tolerance=tolerance, max_steps=max_steps, progress=show)
+        try:  # the target's peak elements taken at the start, where the wake is solved
+            swapped = _with_peaks_of(start, peak, tolerance)
+        except WakeNewtonError:  # or at the end
+            end, _ = follow_kinematics(start, target, tolerance=tolerance, max_steps=max_steps, progress=show)
+            end = _with_peaks_of(end, peak, tolerance)
+        else:
+            end, _ = follow_kinematics(swapped, target, tolerance=tolerance, max_steps=max_steps, progress=show)
     except WakeNewtonError as err:
         raise WakeConvergenceError(f"wake continuation: {err}", []) from None
     finally:
