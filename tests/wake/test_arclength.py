@@ -126,3 +126,17 @@ def test_arguments_are_named(uh60a_model, bo105_model, trims, wakes):
     unsolved = periodic.with_problem(periodic.problem, geometry=periodic.geometry * 1.01)
     with pytest.raises(WakeNewtonError, match="not solved"):
         follow_kinematics(unsolved, target)
+
+
+def test_a_failure_says_where_the_branch_turned():
+    """The failure message of a stopped continuation names the folds passed: where
+    ds/dh went from positive to negative, the furthest, and the largest s reached."""
+    from helidyn.wake.continuation import ArclengthStep, _folds
+
+    def step(s, direction):
+        return ArclengthStep(s=s, direction=direction, newton_steps=3, residual=1e-8, step=0.01, elapsed=1.0)
+
+    path = [step(0.1, 0.9), step(0.7, 0.2), step(0.74, -0.1), step(0.72, -0.3), step(0.73, 0.2), step(0.741, -0.05)]
+    text = _folds(path)
+    assert "turned back 2 times" in text and "s = 0.74100" in text and "largest s reached 0.74100" in text
+    assert _folds(path[:2]) == ""

@@ -329,7 +329,7 @@ def _corrector(hom: _Homotopy, z_p, s_p, t_z, t_s, weight: float, tolerance: flo
 
 def follow_kinematics(periodic: PeriodicWake, kinematics, *, tolerance: float = 1e-9, step_tolerance: float = 1e-6,
                       first_step: float = 0.1, newton_steps: int = 10, smallest_step: float = 1e-4,
-                      max_steps: int = 2000, gmres_tolerance: float = 1e-3, max_products: int = 400,
+                      max_steps: int = 300, gmres_tolerance: float = 1e-3, max_products: int = 400,
                       progress=None):
     """Follow the periodic wake from its problem's kinematics to `kinematics` by
     pseudo-arclength continuation (Keller 1977; Allgower & Georg 2003, ch. 2 and 10).
@@ -380,7 +380,8 @@ def follow_kinematics(periodic: PeriodicWake, kinematics, *, tolerance: float = 
         If the target's azimuths differ from the start's, or an argument is out of range.
     WakeNewtonError
         If the start is not solved, a step shorter than `smallest_step` does not
-        converge, or `max_steps` steps do not reach s = 1 (the message gives s reached).
+        converge, the branch turns back below s = −0.5, or `max_steps` steps do not
+        reach s = 1 (the message gives s reached and where the branch turned back).
     """
     start = periodic.problem.kinematics
     if np.shape(kinematics.psi) != np.shape(start.psi) or not np.allclose(kinematics.psi, start.psi):
@@ -412,7 +413,8 @@ def follow_kinematics(periodic: PeriodicWake, kinematics, *, tolerance: float = 
             h *= 0.5
             if h < smallest_step * weight:
                 raise WakeNewtonError(f"follow_kinematics stopped at s = {s:.5f} after {len(steps)} steps: a step "
-                                      f"of {h / weight:.1e} did not converge (|F| {', '.join(f'{x:.1e}' for x in history)})")
+                                      f"of {h / weight:.1e} did not converge (|F| {', '.join(f'{x:.1e}' for x in history)})"
+                                      f"{_folds(steps)}")
             continue
         secant_z, secant_s = z_new - z, s_new - s
         norm = math.hypot(float(np.linalg.norm(secant_z)), weight * secant_s)
@@ -422,9 +424,21 @@ def follow_kinematics(periodic: PeriodicWake, kinematics, *, tolerance: float = 
         if progress is not None:
             progress(steps[-1])
         z, s, t0 = z_new, s_new, time.perf_counter()
+        if s < -0.5:
+            raise WakeNewtonError(f"follow_kinematics: the branch turned back past the start (s = {s:.3f}) after "
+                                  f"{len(steps)} steps{_folds(steps)}")
         if len(history) - 1 <= 3:
             h *= 1.5
-    raise WakeNewtonError(f"follow_kinematics: {max_steps} steps reached s = {s:.5f}, not 1")
+    raise WakeNewtonError(f"follow_kinematics: {max_steps} steps reached s = {s:.5f}, not 1{_folds(steps)}")
+
+
+def _folds(steps) -> str:
+    """Where the branch turned back (ds/dh from positive to negative), for a failure message."""
+    turns = [b.s for a, b in zip(steps, steps[1:]) if a.direction > 0.0 >= b.direction]
+    if not turns:
+        return ""
+    return (f"; the branch turned back {len(turns)} times, the furthest at s = {max(turns):.5f}, "
+            f"largest s reached {max(st.s for st in steps):.5f}")
 
 
 def _land(hom: _Homotopy, z0, s0, z1, s1, tolerance: float):

@@ -554,7 +554,7 @@ def _solution(model, trim_result, problem: WakeProblem, system, geometry, gamma_
     )
 
 
-def continue_wake(model, wake: WakeSolution, wake_trim, trim_result, *, max_steps: int = 2000,
+def continue_wake(model, wake: WakeSolution, wake_trim, trim_result, *, max_steps: int = 300,
                   progress: bool = True) -> WakeSolution:
     """The wake of `trim_result` followed from `wake`, the wake of another trim, by
     pseudo-arclength continuation (`helidyn.wake.continuation.follow_kinematics`).
@@ -569,9 +569,13 @@ def continue_wake(model, wake: WakeSolution, wake_trim, trim_result, *, max_step
     followed with the start's and they are taken at the end. A start not solved to
     the periodic equations' tolerance (relaxed only) is solved the same way first.
 
-    Measured (UH-60A, 15° grid, 2 free + 2 far turns, `physical_core_wake_options`):
-    the wake at 80 kt (μ = 0.186), where `solve_wake` stalls at |F|∞ 0.09, followed
-    from μ = 0.2 (see `follow_kinematics` and `helidyn.wake.continuation`).
+    Where both converge it ends on `solve_wake`'s wake (UH-60A, μ = 0.25 to 0.27, 30°
+    grid, one-chord core: to 1e-6 R, `tests/wake/test_arclength.py`). Where the
+    branch from the start folds before the target, it stops there and says at what s:
+    UH-60A, 15° grid, 2 + 2 turns, the root vortex on the tip's 0.1-chord core, from
+    μ = 0.2 towards 80 kt the branch folds back at μ = 0.1896; with the half-chord
+    root core (`physical_core_wake_options`) from μ = 0.12 towards 0.125 at 0.1203
+    (`helidyn.wake.continuation`).
 
     Parameters
     ----------
