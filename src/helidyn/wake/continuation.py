@@ -54,7 +54,8 @@ through folds where s turns back. It maps why the physical-core wake of
 `physical_core_wake_options` fails at isolated advance ratios (UH-60A, 15° grid,
 2 + 2 turns, the root vortex on the tip vortex's 0.1-chord core): from μ = 0.2
 towards 80 kt (μ = 0.186, where the solve from the helix stalls) with each trailer's
-far wake, the branch runs with ds/dh 0.9 down to s = 0.71, then turns back and forth
+far wake, the branch runs with ds/dh 0.9 to s = 0.41, then at 0.2–0.8 in shorter
+steps to s = 0.71 (μ = 0.190), then turns back and forth
 seven times (ds/dh changing sign) between s = 0.711 and 0.7408, the largest s reached
 in two runs (forward and central ∂F/∂s, 121 and 123 accepted steps, 8 and 15
 minutes) to five digits: a fold at μ = 0.1896 that the branch from μ = 0.2 does not
@@ -230,8 +231,9 @@ class ArclengthStep:
     s : float
         Homotopy parameter reached (0: the start's kinematics, 1: the target's).
     direction : float
-        ds/dh, the s-part of the unit secant in the weighted unknowns (module notes):
-        1 where the wake moves little with s, 0 at a fold, negative past one.
+        ds/dh, the s-part of the unit secant in the weighted unknowns
+        (`follow_kinematics`): 1/√2 at the start, towards 1 where the wake moves less
+        with s than there, 0 at a fold, negative past one.
     newton_steps : int
         Corrector steps taken from the predictor.
     residual : float
@@ -285,16 +287,8 @@ class _Homotopy:
         return (self.residual(z, s + self.ds) - self.residual(z, s - self.ds)) / (2.0 * self.ds)
 
     def jacobian(self, z, s: float, f) -> LinearOperator:
-        """∂F/∂z at (z, s) as forward-difference products (as `PeriodicWake.solve`)."""
-        def matvec(v):
-            v = np.ravel(v)
-            vmax = float(np.max(np.abs(v)))
-            if vmax == 0.0:
-                return np.zeros_like(v)
-            eps = 1e-6 / vmax
-            return (self.residual(z + eps * v, s) - f) / eps
-
-        return LinearOperator((z.size, z.size), matvec=matvec, dtype=float)
+        """∂F/∂z at (z, s), f = F(z, s), as forward-difference products (as `PeriodicWake.solve`)."""
+        return self.periodic._operator(z, f, problem=self.problem(s))
 
 
 def _corrector(hom: _Homotopy, z_p, s_p, t_z, t_s, weight: float, tolerance: float, newton_steps: int,

@@ -308,8 +308,9 @@ class PeriodicWake:
         """F(z; κ), shape (size,)."""
         return self.evaluate(z, problem)[0]
 
-    def _operator(self, z, f0, central: bool = False):
-        """J at z as a LinearOperator of forward- (or central-) difference products."""
+    def _operator(self, z, f0, central: bool = False, problem: WakeProblem | None = None):
+        """J at z (of `problem`, default this one) as a LinearOperator of forward- (or
+        central-) difference products; f0 = F(z)."""
         def matvec(v):
             v = np.ravel(v)
             vmax = float(np.max(np.abs(v)))
@@ -317,8 +318,8 @@ class PeriodicWake:
                 return np.zeros_like(v)
             eps = 1e-6 / vmax
             if central:
-                return (self.residual(z + eps * v) - self.residual(z - eps * v)) / (2.0 * eps)
-            return (self.residual(z + eps * v) - f0) / eps
+                return (self.residual(z + eps * v, problem) - self.residual(z - eps * v, problem)) / (2.0 * eps)
+            return (self.residual(z + eps * v, problem) - f0) / eps
 
         return LinearOperator((z.size, z.size), matvec=matvec, dtype=float)
 
