@@ -165,7 +165,7 @@ def test_uh60a_80_kt_wake_with_two_free_turns_converges(uh60a_model, uh60a_trims
     `physical_core_wake_options` on the 15° grid with two free and two far turns, the
     root vortex on its own half-chord core: it converges (|F|∞ < 1e-9) with either
     far-wake closure (measured: each trailer's own end velocity 37 s, the tip vortex's
-    FILL s), where with the root vortex on the tip's 0.1-chord core and each trailer's
+    26 s), where with the root vortex on the tip's 0.1-chord core and each trailer's
     far wake the continuation stalls at |F|∞ 0.09 (the branch from μ = 0.2 folds at
     μ = 0.1896, `helidyn.wake.continuation`). Its inflow passes the checks above: λ0
     within 15 % of Pitt–Peters' (measured 0 %), C_T within 10 % of the trim's."""

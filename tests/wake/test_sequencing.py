@@ -87,17 +87,19 @@ def test_coarse_dpsi_is_checked(uh60a_model, uh60a_trims):
 @pytest.mark.slow
 def test_sequenced_wake_converges_on_the_10_degree_grid(uh60a_model):
     """Opt-in (about 4 minutes). The UH-60A at μ = 0.15, `physical_core_wake_options` on
-    the 10° grid (2 free + 2 far turns, the far wake on the tip vortex's end velocity)
-    started from the wake solved on the 15° grid: it converges (|F|∞ < 1e-9; from the
-    helix the continuation stalls at |F|∞ 0.08), and its inflow is the 15° wake's
-    within the grids' difference (λ0 within 5 %, measured 0.0175 against 0.0180, and
-    within 15 % of Pitt–Peters')."""
+    the 10° grid (2 free + 2 far turns, the far wake on the tip vortex's end velocity,
+    the root vortex on the tip's 0.1-chord core) started from the wake solved on the
+    15° grid: it converges (|F|∞ < 1e-9; from the helix the continuation stalls at
+    |F|∞ 0.08), and its inflow is the 15° wake's within the grids' difference (λ0
+    within 5 %, measured 0.0175 against 0.0180, and within 15 % of Pitt–Peters').
+    With the root vortex's own half-chord core (the options' default) the sequenced
+    solve stalls at |F|∞ 0.17."""
     from helidyn import FlightCondition, trim
     from helidyn.trim import state_at
 
     model = uh60a_model
     tr = trim(model, FlightCondition(speed=0.15 * model.omega * model.rotor.radius))
-    options = dict(far_wake_velocity="tip", coarse_dpsi_deg=15.0)
+    options = dict(far_wake_velocity="tip", coarse_dpsi_deg=15.0, root_core=None)
     fine = solve_wake(model, tr, progress=False, **physical_core_wake_options(model, dpsi_deg=10.0, **options))
     coarse = solve_wake(model, tr, progress=False, **physical_core_wake_options(model, dpsi_deg=15.0, **options))
     assert fine.circulation_history[-1] == 0.0  # finished by the periodic solve

@@ -106,7 +106,16 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
       0.2, 0.25, 0.3, 0.35; 6–43 s). Against the 0.1-chord root vortex (tip closure,
       where both converge) λ0 moves by 0.4–2.5 % at μ ≥ 0.1 (the blade elements see
       the wake through their one-chord core), by 8 % at 0.05 (0.0448 against 0.0415;
-      the two closures differ by 5.5 % there too).
+      the two closures differ by 5.5 % there too). The 0.125 hole is a gap between
+      folds: the branch followed up from μ = 0.12 turns back at 0.1203, the one
+      followed down from 0.15 at 0.1475 (`helidyn.wake.continue_wake`).
+    * With the half-chord root core, 10° grid, 2 + 2 turns: the UH-60A at μ = 0.186
+      (51 s, λ0 0.0144), 0.2, 0.3 and 0.35 (13–54 s), failing at 0.05, 0.1 and 0.15
+      (|F|∞ 0.07–0.23); the Bo105 at 0.1, 0.15, 0.3 and 0.35 (5–61 s), failing at 0.05
+      and 0.2 from the helix; sequenced from the 15° wake (`coarse_dpsi_deg=15`) 0.2
+      converges (128 s in all, λ0 0.0131) and 0.05 does not. Against the 0.1-chord
+      root core it gains the UH-60A's 80 kt and the Bo105's 0.3 and loses the
+      UH-60A's 0.05, and the sequenced UH-60A at 0.15 (below) stalls at |F|∞ 0.17.
     * With the root vortex on the tip's 0.1-chord core (``root_core=None``), 15° grid,
       two free and two far-wake turns: both aircraft at μ = 0.05, 0.1, 0.15,
       0.2, 0.3 and 0.35, the UH-60A in 25–116 s, the Bo105 in 21–417 s. Between them
