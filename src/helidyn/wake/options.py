@@ -134,24 +134,26 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
       there too (7 minutes, either closure; its Newton at |F|∞ 2e-3–5e-3; with each
       trailer's far wake the last secant slopes ‖dz/dr_c0‖ 256 and 347 /m, growing).
       The converged wakes are stable fixed points of the pseudo-time dynamics
-      dz/dτ = F, and none shows a fold coming in μ: the rightmost
-      eigenvalue of the Jacobian (ARPACK) is −0.25 and −0.22 (real) beside the 80 kt
-      hole (μ = 0.175 and 0.2), −0.06 ± 0.30i at 0.15, and −0.09 ± 0.52i at 80 kt with
-      the tip closure.
-    * With one far turn instead, the Bo105 fails at μ = 0.05 and 0.1: at 0.05 the
+      dz/dτ = F: the rightmost eigenvalue of the Jacobian (ARPACK) is −0.25 and −0.22
+      (real) beside the 80 kt hole (μ = 0.175 and 0.2), −0.06 ± 0.30i at 0.15, and
+      −0.09 ± 0.52i at 80 kt with the tip closure. That did not foretell the fold the
+      branch from μ = 0.2 meets at 0.1896, found only by following it (above).
+    * With the 0.1-chord root core and one far turn instead, the Bo105 fails at μ = 0.05 and 0.1: at 0.05 the
       branch of wakes followed down from a 0.3-chord core folds at 0.2775 chord
       (`helidyn.wake.continuation`). The short far wake, not the core, is at fault.
-    * 10° grid, 2 + 2 turns: the UH-60A at μ = 0.05, 0.2, 0.3 and 0.35 (20–160 s),
+    * With the 0.1-chord root core, 10° grid, 2 + 2 turns: the UH-60A at μ = 0.05,
+      0.2, 0.3 and 0.35 (20–160 s),
       the Bo105 at 0.1, 0.15 and 0.35; the others do not settle (the pseudo-time
       dynamics of the geometry wanders, with three far turns too).
     * Grid sequencing from the 15° wake (`coarse_dpsi_deg=15`, with the tip
-      closure) converges the UH-60A at μ = 0.15 on the 10° grid (155 s in all) and
+      closure and the 0.1-chord root core) converges the UH-60A at μ = 0.15 on the 10° grid (155 s in all) and
       the Bo105 at 0.2, but loses the UH-60A at 0.05 and the Bo105 at 0.1 and 0.15,
       and at the Bo105's 0.05 it reaches another periodic wake than the core
       continuation's (`helidyn.wake.sequencing`).
 
     Solving the wake with a thicker core first and following it down to the physical
-    one (`continuation_core`, `helidyn.wake.continuation`) converges the UH-60A at
+    one (`continuation_core`, `helidyn.wake.continuation`; measured with the root
+    vortex on the tip's core, both thick at the start) converges the UH-60A at
     μ = 0.15 on the 10° grid (from 0.3 chord, 51 minutes), the Bo105 at μ = 0.05 on
     the 10° grid (from 0.3 chord, 307 s) and the UH-60A at 80 kt on the 15° grid with
     one far turn (from 0.2 chord, 26 minutes); with the tip closure the Bo105 at
