@@ -571,8 +571,8 @@ def continue_wake(model, wake: WakeSolution, wake_trim, trim_result, *, max_step
 
     Where both converge it ends on `solve_wake`'s wake (UH-60A, μ = 0.25 to 0.27, 30°
     grid, one-chord core: to 1e-6 R, `tests/wake/test_arclength.py`). Where the
-    branch from the start folds before the target, it stops there and says at what s:
-    UH-60A, 15° grid, 2 + 2 turns, the root vortex on the tip's 0.1-chord core, from
+    branch from the start folds before the target, it stops after `max_steps` (or
+    when the branch turns back past the start) and says where it turned back: UH-60A, 15° grid, 2 + 2 turns, the root vortex on the tip's 0.1-chord core, from
     μ = 0.2 towards 80 kt the branch folds back at μ = 0.1896; with the half-chord
     root core (`physical_core_wake_options`) from μ = 0.12 towards 0.125 at 0.1203
     (`helidyn.wake.continuation`).
@@ -603,7 +603,6 @@ def continue_wake(model, wake: WakeSolution, wake_trim, trim_result, *, max_step
         If the continuation stops (the message gives the homotopy parameter reached).
     """
     from .._checks import count
-    from .continuation import follow_kinematics
 
     _check_model_and_trims(model, wake_trim=wake_trim, trim_result=trim_result)
     count("max_steps", max_steps, 1)
@@ -629,13 +628,7 @@ def continue_wake(model, wake: WakeSolution, wake_trim, trim_result, *, max_step
                 bar.n = min(max(step.s, 0.0), 1.0)
                 bar.refresh()
 
-        try:  # the target's peak elements taken at the start, where the wake is solved
-            swapped = _with_peaks_of(start, peak, tolerance)
-        except WakeNewtonError:  # or at the end
-            end, _ = follow_kinematics(start, target, tolerance=tolerance, max_steps=max_steps, progress=show)
-            end = _with_peaks_of(end, peak, tolerance)
-        else:
-            end, _ = follow_kinematics(swapped, target, tolerance=tolerance, max_steps=max_steps, progress=show)
+        end = _follow_to_peaks(start, target, peak, tolerance, max_steps=max_steps, progress=show)
     except WakeNewtonError as err:
         raise WakeConvergenceError(f"wake continuation: {err}", []) from None
     finally:
@@ -648,6 +641,20 @@ def continue_wake(model, wake: WakeSolution, wake_trim, trim_result, *, max_step
     return _solution(model, trim_result, problem, system, end.geometry, end.circulation, loads,
                      options=dict(wake.options), history=[], changes=[0.0], iterations=0,
                      elapsed=time.perf_counter() - t0, peak=end.peak, near_wake_inflow=end.near_wake_inflow)
+
+
+def _follow_to_peaks(start: PeriodicWake, target, peak, tolerance: float, **settings) -> PeriodicWake:
+    """`follow_kinematics` from `start` to the kinematics `target`, ending with the
+    roll-up's peak elements `peak`: taken at the start, where the wake is solved, or
+    where that fails, at the end."""
+    from .continuation import follow_kinematics
+
+    try:
+        swapped = _with_peaks_of(start, peak, tolerance)
+    except WakeNewtonError:
+        end, _ = follow_kinematics(start, target, tolerance=tolerance, **settings)
+        return _with_peaks_of(end, peak, tolerance)
+    return follow_kinematics(swapped, target, tolerance=tolerance, **settings)[0]
 
 
 def _trim_peaks(model, problem: WakeProblem) -> np.ndarray:
