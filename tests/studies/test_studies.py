@@ -35,6 +35,7 @@ SMOKE = {  # study -> (PDF, pages in smoke mode, text it prints)
     "free_wake_linear_uh60a": ("free_wake_linear_uh60a.pdf", 2, "off-axis at 1 s"),
     "gain_schedule_uh60a": ("gain_schedule_uh60a.pdf", 4, "Frozen-parameter check"),
     "wake_convergence": ("wake_convergence.pdf", 2, "RMS"),
+    "wake_branch": ("wake_branch.pdf", 1, "reached mu 0.27"),
 }
 
 

@@ -134,7 +134,8 @@ def test_a_failure_says_where_the_branch_turned():
     from helidyn.wake.continuation import ArclengthStep, _folds
 
     def step(s, direction):
-        return ArclengthStep(s=s, direction=direction, newton_steps=3, residual=1e-8, step=0.01, elapsed=1.0)
+        return ArclengthStep(s=s, direction=direction, newton_steps=3, residual=1e-8, near_wake_inflow=0.01,
+                             step=0.01, elapsed=1.0)
 
     path = [step(0.1, 0.9), step(0.7, 0.2), step(0.74, -0.1), step(0.72, -0.3), step(0.73, 0.2), step(0.741, -0.05)]
     text = _folds(path)

@@ -238,6 +238,8 @@ class ArclengthStep:
         Corrector steps taken from the predictor.
     residual : float
         ‖F‖∞ of the accepted point.
+    near_wake_inflow : float
+        λ_nw of the accepted point (the mean wake inflow at the blade elements).
     step : float
         Arclength of the step in the weighted unknowns.
     elapsed : float
@@ -248,6 +250,7 @@ class ArclengthStep:
     direction: float
     newton_steps: int
     residual: float
+    near_wake_inflow: float
     step: float
     elapsed: float
 
@@ -414,7 +417,8 @@ def follow_kinematics(periodic: PeriodicWake, kinematics, *, tolerance: float = 
         norm = math.hypot(float(np.linalg.norm(secant_z)), weight * secant_s)
         t_z, t_s = secant_z / norm, secant_s / norm
         steps.append(ArclengthStep(s=s_new, direction=weight * t_s, newton_steps=len(history) - 1,
-                                   residual=history[-1], step=norm / weight, elapsed=time.perf_counter() - t0))
+                                   residual=history[-1], near_wake_inflow=float(z_new[-1]), step=norm / weight,
+                                   elapsed=time.perf_counter() - t0))
         if progress is not None:
             progress(steps[-1])
         z, s, t0 = z_new, s_new, time.perf_counter()

@@ -555,7 +555,7 @@ def _solution(model, trim_result, problem: WakeProblem, system, geometry, gamma_
 
 
 def continue_wake(model, wake: WakeSolution, wake_trim, trim_result, *, max_steps: int = 300,
-                  progress: bool = True) -> WakeSolution:
+                  progress: bool = True, on_step=None) -> WakeSolution:
     """The wake of `trim_result` followed from `wake`, the wake of another trim, by
     pseudo-arclength continuation (`helidyn.wake.continuation.follow_kinematics`).
 
@@ -588,6 +588,9 @@ def continue_wake(model, wake: WakeSolution, wake_trim, trim_result, *, max_step
         Arclength steps allowed.
     progress : bool
         Show the homotopy parameter reached (tqdm).
+    on_step : callable, optional
+        Called with each accepted `helidyn.wake.continuation.ArclengthStep` (the
+        branch's s, ds/dh and λ_nw: `studies/wake_branch.py` draws them).
 
     Returns
     -------
@@ -627,6 +630,8 @@ def continue_wake(model, wake: WakeSolution, wake_trim, trim_result, *, max_step
             if bar is not None:
                 bar.n = min(max(step.s, 0.0), 1.0)
                 bar.refresh()
+            if on_step is not None:
+                on_step(step)
 
         end = _follow_to_peaks(start, target, peak, tolerance, max_steps=max_steps, progress=show)
     except WakeNewtonError as err:
