@@ -116,6 +116,10 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
       converges (128 s in all, λ0 0.0131) and 0.05 does not. Against the 0.1-chord
       root core it gains the UH-60A's 80 kt and the Bo105's 0.3 and loses the
       UH-60A's 0.05, and the sequenced UH-60A at 0.15 (below) stalls at |F|∞ 0.17.
+      On this grid the branches fold right beside the wakes that converge: followed
+      from the UH-60A's μ = 0.186 towards 0.15 the branch turns back at μ = 0.185
+      (s = 0.028) and snakes there; from the Bo105's 0.15 towards 0.2 it slows to
+      ds/dh 0.045 by μ = 0.151.
     * With the root vortex on the tip's 0.1-chord core (``root_core=None``), 15° grid,
       two free and two far-wake turns: both aircraft at μ = 0.05, 0.1, 0.15,
       0.2, 0.3 and 0.35, the UH-60A in 25–116 s, the Bo105 in 21–417 s. Between them
