@@ -130,9 +130,10 @@ class WakeSystem:
         root vortex's far wake keeps its place inside the tip vortices'). The two
         are the same without a root vortex. Measured on the UH-60A (15° grid, 2 free +
         2 far turns, `physical_core_wake_options` with the root vortex on the tip's
-        0.1-chord core, 17 advance ratios from 0.05 to 0.35): each fails at four, "trailer" at μ = 0.12, 0.125, 0.186 and 0.28, "tip"
-        at 0.12, 0.125, 0.18 and 0.28, converging at 0.175, 0.186 and 0.279: the holes
-        are points, and a closure moves them rather than closing them. At 80 kt
+        0.1-chord core, 17 advance ratios from 0.05 to 0.35): each fails at four,
+        "trailer" at μ = 0.12, 0.125, 0.186 and 0.28, "tip" at 0.12, 0.125, 0.18 and
+        0.28, converging at 0.175, 0.186 and 0.279: the holes are points, and a
+        closure moves them rather than closing them. At 80 kt
         (μ = 0.186) with "trailer" the residual sits in the root vortex's far wake
         (its z at the far end, |F|∞ 0.09). Where both converge the mean inflow agrees
         to 1 % from μ = 0.075 up (λ0 5.5 % apart at 0.05). With the root vortex's own
