@@ -5,12 +5,12 @@ Modules: `geometry` (grid, core growth, Landgrebe's hover wake), `biot_savart`
 (compiled kernel and numpy twin), `relaxation` (predictor–corrector),
 `circulation` (blade-element circulation and blade kinematics), `problem`
 (`WakeProblem`: the maps both loops are made of), `solution` (`WakeSolution`), `solve`
-(`solve_wake`, `continue_wake`), `periodic` (`PeriodicWake`: the periodic wake equations, Newton–Krylov
-and their tangent), `merging` (the core through which two free vortices see each
-other), `continuation` (the periodic wake followed from a thick core down to the
-physical one, and from one trim's kinematics to another's by pseudo-arclength),
-`sequencing` (a coarse grid's wake interpolated to start a finer one), `linearization` (the wake's part of the thesis's free-wake linear
-model, `helidyn.linearize(..., inflow="free_wake")`), `options`
+(`solve_wake`, `continue_wake`), `periodic` (`PeriodicWake`: the periodic wake
+equations, Newton–Krylov and their tangent), `merging` (the core through which two
+free vortices see each other), `continuation` (the periodic wake followed from a
+thick core down to the physical one, and from one trim's kinematics to another's by
+pseudo-arclength), `sequencing` (a coarse grid's wake interpolated to start a finer
+one), `linearization` (the wake's part of the thesis's free-wake linear model, `helidyn.linearize(..., inflow="free_wake")`), `options`
 (`forward_flight_wake_options`, `trim_wake_options`), `coupling` (`trim_with_wake`: the wake inside trim and
 the hybrid linear model), `identification` (`identify_inflow`: Pitt–Peters' L and K_R
 fitted to the wake's quasi-steady response), `plots`.

@@ -409,9 +409,9 @@ def follow_kinematics(periodic: PeriodicWake, kinematics, *, tolerance: float = 
         if z_new is None:
             h *= 0.5
             if h < smallest_step * weight:
+                tries = ", ".join(f"{x:.1e}" for x in history)
                 raise WakeNewtonError(f"follow_kinematics stopped at s = {s:.5f} after {len(steps)} steps: a step "
-                                      f"of {h / weight:.1e} did not converge (|F| {', '.join(f'{x:.1e}' for x in history)})"
-                                      f"{_folds(steps)}")
+                                      f"of {h / weight:.1e} did not converge (|F| {tries}){_folds(steps)}")
             continue
         secant_z, secant_s = z_new - z, s_new - s
         norm = math.hypot(float(np.linalg.norm(secant_z)), weight * secant_s)
