@@ -10,9 +10,10 @@ equations, Newton–Krylov and their tangent), `merging` (the core through which
 free vortices see each other), `continuation` (the periodic wake followed from a
 thick core down to the physical one, and from one trim's kinematics to another's by
 pseudo-arclength), `sequencing` (a coarse grid's wake interpolated to start a finer
-one), `linearization` (the wake's part of the thesis's free-wake linear model, `helidyn.linearize(..., inflow="free_wake")`), `options`
-(`forward_flight_wake_options`, `trim_wake_options`), `coupling` (`trim_with_wake`: the wake inside trim and
-the hybrid linear model), `identification` (`identify_inflow`: Pitt–Peters' L and K_R
+one), `linearization` (the wake's part of the thesis's free-wake linear model,
+`helidyn.linearize(..., inflow="free_wake")`), `options` (`forward_flight_wake_options`,
+`physical_core_wake_options`, `trim_wake_options`), `coupling` (`trim_with_wake`: the
+wake inside trim and the hybrid linear model), `identification` (`identify_inflow`: Pitt–Peters' L and K_R
 fitted to the wake's quasi-steady response), `plots`.
 """
 
