@@ -40,11 +40,13 @@ def coarse_options(uh60a_model):
 
 @pytest.fixture(scope="module")
 def wakes(uh60a_model, trims, coarse_options):
-    """The start's wake, the target's solved directly, and the target's continued from the start's."""
+    """The start's wake, the target's solved directly, the target's continued from the
+    start's, and the continuation's accepted steps."""
     start = solve_wake(uh60a_model, trims[0], progress=False, **coarse_options)
     direct = solve_wake(uh60a_model, trims[1], progress=False, **coarse_options)
-    continued = continue_wake(uh60a_model, start, trims[0], trims[1], progress=False)
-    return start, direct, continued
+    steps = []
+    continued = continue_wake(uh60a_model, start, trims[0], trims[1], progress=False, on_step=steps.append)
+    return start, direct, continued, steps
 
 
 def test_blended_kinematics_are_those_of_the_blended_states(uh60a_model, trims):
@@ -70,7 +72,7 @@ def test_continued_wake_is_the_direct_wake(uh60a_model, trims, wakes):
     there from the helix: nodes to 1e-6 R, bound circulation, λ0 and C_T to 1e-6 of
     their size (both solved to |F|∞ < 1e-9; two paths, one root). Its options are the
     start's, and the target's equations rebuilt from them have |F|∞ < 1e-8."""
-    _, direct, continued = wakes
+    _, direct, continued, _ = wakes
     assert np.array_equal(continued.peak_elements, direct.peak_elements)
     assert np.max(np.abs(continued.tip_vortex - direct.tip_vortex)) / direct.radius < 1e-6
     assert np.max(np.abs(continued.root_vortex - direct.root_vortex)) / direct.radius < 1e-6
@@ -83,19 +85,17 @@ def test_continued_wake_is_the_direct_wake(uh60a_model, trims, wakes):
     assert np.max(np.abs(periodic.residual(periodic.pack()))) < 1e-8
 
 
-def test_follow_kinematics_records_its_branch(uh60a_model, trims, wakes):
-    """Each accepted step carries s, its direction ds/dh in (−1, 1] and a residual below
-    the step tolerance; s ends beyond the last step's when the end is landed at s = 1."""
-    start = wakes[0]
-    periodic = PeriodicWake.of_solution(uh60a_model, start, blade_kinematics(uh60a_model, trims[0], start.psi))
-    seen = []
-    end, steps = follow_kinematics(periodic, blade_kinematics(uh60a_model, trims[1], start.psi),
-                                   progress=seen.append)
-    assert steps and seen == steps
-    assert all(-1.0 <= st.direction <= 1.0 and st.residual < 1e-6 and st.step > 0.0 for st in steps)
-    assert steps[-1].s < 1.0
-    assert np.max(np.abs(end.residual(end.pack()))) < 1e-9
-    assert periodic.problem.kinematics is not end.problem.kinematics  # the argument is left at its start
+def test_the_continuation_records_its_branch(wakes):
+    """Each accepted step carries s in (0, 1), its direction ds/dh in [−1, 1], a
+    residual below the step tolerance and λ_nw between the start's and the end's
+    (μ = 0.25 to 0.27: λ_nw falls monotonically, no fold); the step that lands at
+    s = 1 is not among them."""
+    start, _, continued, steps = wakes
+    assert steps
+    assert all(0.0 < st.s < 1.0 and -1.0 <= st.direction <= 1.0 and st.residual < 1e-6 and st.step > 0.0
+               for st in steps)
+    lam = [start.near_wake_inflow] + [st.near_wake_inflow for st in steps] + [continued.near_wake_inflow]
+    assert all(a > b for a, b in zip(lam, lam[1:]))
 
 
 def test_arguments_are_named(uh60a_model, bo105_model, trims, wakes):
