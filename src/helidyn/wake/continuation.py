@@ -57,9 +57,9 @@ towards 80 kt (μ = 0.186, where the solve from the helix stalls) with each trai
 far wake, the branch runs with ds/dh 0.9 to s = 0.41, then at 0.2–0.8 in shorter
 steps to s = 0.71 (μ = 0.190), then turns back and forth
 seven times (ds/dh changing sign) between s = 0.711 and 0.7408, the largest s reached
-in two runs (forward and central ∂F/∂s, 121 and 123 accepted steps, 8 and 15
-minutes) to five digits: a fold at μ = 0.1896 that the branch from μ = 0.2 does not
-pass. Along the snake the root vortex's second free turn changes shape by up to
+in three runs (forward and central ∂F/∂s, 121 and 123 accepted steps, 8 and 15
+minutes, and `studies/wake_branch.py --root-core 0.1`, 130 steps) to five digits: a
+fold at μ = 0.1896 that the branch from μ = 0.2 does not pass. Along the snake the root vortex's second free turn changes shape by up to
 0.24 R (its far wake with it) while the tip vortex moves 0.04 R and Γ by 0.2 %: a
 nearly neutral mode of the root vortices. With the far wake on the tip vortex's end
 velocity, from μ = 0.175 towards 0.18 the branch slows to ds/dh 0.09 at s = 0.5 in
