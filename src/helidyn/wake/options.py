@@ -142,18 +142,19 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
       (real) beside the 80 kt hole (μ = 0.175 and 0.2), −0.06 ± 0.30i at 0.15, and
       −0.09 ± 0.52i at 80 kt with the tip closure. That did not foretell the fold the
       branch from μ = 0.2 meets at 0.1896, found only by following it (above).
-    * With the 0.1-chord root core and one far turn instead, the Bo105 fails at μ = 0.05 and 0.1: at 0.05 the
-      branch of wakes followed down from a 0.3-chord core folds at 0.2775 chord
-      (`helidyn.wake.continuation`). The short far wake, not the core, is at fault.
+    * With the 0.1-chord root core and one far turn instead, the Bo105 fails at
+      μ = 0.05 and 0.1: at 0.05 the branch of wakes followed down from a 0.3-chord
+      core folds at 0.2775 chord (`helidyn.wake.continuation`). The short far wake,
+      not the core, is at fault.
     * With the 0.1-chord root core, 10° grid, 2 + 2 turns: the UH-60A at μ = 0.05,
       0.2, 0.3 and 0.35 (20–160 s),
       the Bo105 at 0.1, 0.15 and 0.35; the others do not settle (the pseudo-time
       dynamics of the geometry wanders, with three far turns too).
-    * Grid sequencing from the 15° wake (`coarse_dpsi_deg=15`, with the tip
-      closure and the 0.1-chord root core) converges the UH-60A at μ = 0.15 on the 10° grid (155 s in all) and
-      the Bo105 at 0.2, but loses the UH-60A at 0.05 and the Bo105 at 0.1 and 0.15,
-      and at the Bo105's 0.05 it reaches another periodic wake than the core
-      continuation's (`helidyn.wake.sequencing`).
+    * Grid sequencing from the 15° wake (`coarse_dpsi_deg=15`, with the tip closure
+      and the 0.1-chord root core) converges the UH-60A at μ = 0.15 on the 10° grid
+      (155 s in all) and the Bo105 at 0.2, but loses the UH-60A at 0.05 and the Bo105
+      at 0.1 and 0.15, and at the Bo105's 0.05 it reaches another periodic wake than
+      the core continuation's (`helidyn.wake.sequencing`).
 
     Solving the wake with a thicker core first and following it down to the physical
     one (`continuation_core`, `helidyn.wake.continuation`; measured with the root
