@@ -5,13 +5,15 @@ converge from the rigid helix and 300 relaxation iterations: the pseudo-transien
 continuation (`helidyn.wake.periodic`) wanders at |F|∞ 0.04–0.5 (in a hole of the
 15° grid all its steps are accepted with Δτ at 0.1–1: the pseudo-time dynamics of the
 wake does not settle, so the steps never become Newton's), and natural continuation
-in μ fails even for Δμ = 0.001 because the far wake moves by several core radii. Started instead from
+in μ fails even for Δμ = 0.001 because the far wake moves by several core radii
+(where the branch of wakes folds, `helidyn.wake.continuation`). Started instead from
 the wake of a coarser grid, interpolated (nested iteration, the first half of full
 multigrid; Briggs, Henson & McCormick, *A Multigrid Tutorial*, 2nd ed., SIAM 2000,
 Ch. 3), the continuation starts near a solution.
 
 Measured (`physical_core_wake_options`, 2 free + 2 far turns, the far wake on the tip
-vortex's end velocity, from the 15° wake, 2 cores):
+vortex's end velocity, the root vortex on the tip's 0.1-chord core, from the 15°
+wake, 2 cores):
 
 * UH-60A: converges at μ = 0.15 (104 s after the 15° wake's 51 s; from the helix it
   stalls at |F|∞ 0.08, the core continuation from 0.3 chord took 51 minutes), 0.2,

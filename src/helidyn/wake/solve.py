@@ -491,12 +491,16 @@ def _solution(model, trim_result, problem: WakeProblem, system, geometry, gamma_
               history, changes, iterations: int, elapsed: float, peak, near_wake_inflow: float) -> WakeSolution:
     """The `WakeSolution` of a converged wake: nodes `geometry` (n_ψ, n_tr, n_ζ, 3) [m]
     of the reference blade, its bound circulation `gamma_el` (n_ψ, n_a) [m²/s], the
-    `WakeSystem` built from it and the blade `loads` with the wake's inflow."""
+    `WakeSystem` built from it and the blade `loads` with the wake's inflow (None:
+    computed here)."""
     rm, grid, kin = model.rotor, problem.grid, problem.kinematics
     R, Om, nb, n_psi = rm.radius, rm.omega, rm.n_blades, problem.grid.n_psi
     blade_idx = problem.blade_index
     lam_w, v_el = problem.element_inflow(system, geometry)
-    lam_all, _ = problem.blade_inflow(lam_w)
+    blade_inflow = problem.blade_inflow(lam_w)
+    lam_all = blade_inflow[0]
+    if loads is None:
+        loads = problem.loads(lam_w, blade_inflow)
     rc0, viscosity = problem.initial_core_radius, problem.viscosity
     tip_vortex = geometry[:, 0][blade_idx.T]  # (Nb, n_ψ, n_ζ, 3)
     root = geometry[:, 1][blade_idx.T] if problem.root_vortex else None
@@ -641,9 +645,7 @@ def continue_wake(model, wake: WakeSolution, wake_trim, trim_result, *, max_step
             bar.close()
     problem = end.problem
     system, _ = problem.system(end.circulation, end.near_wake_inflow, previous_peak=end.peak)
-    lam_w, _ = problem.element_inflow(system, end.geometry)
-    loads = problem.loads(lam_w, problem.blade_inflow(lam_w))
-    return _solution(model, trim_result, problem, system, end.geometry, end.circulation, loads,
+    return _solution(model, trim_result, problem, system, end.geometry, end.circulation, None,
                      options=dict(wake.options), history=[], changes=[0.0], iterations=0,
                      elapsed=time.perf_counter() - t0, peak=end.peak, near_wake_inflow=end.near_wake_inflow)
 
