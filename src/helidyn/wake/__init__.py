@@ -2,7 +2,8 @@
 bound circulation, and `solve_wake` for the wake of a trim.
 
 Modules: `geometry` (grid, core growth, Landgrebe's hover wake), `biot_savart`
-(compiled kernel and numpy twin), `relaxation` (predictor–corrector),
+(compiled kernel and numpy twin), `relaxation` (predictor–corrector), `marching` (the wake
+marched in time, blade by blade),
 `circulation` (blade-element circulation and blade kinematics), `problem`
 (`WakeProblem`: the maps both loops are made of), `solution` (`WakeSolution`), `solve`
 (`solve_wake`, `continue_wake`), `periodic` (`PeriodicWake`: the periodic wake
@@ -22,6 +23,7 @@ from .geometry import WakeGrid, core_radius, landgrebe_tip_vortex, make_grid
 from .options import forward_flight_wake_options, physical_core_wake_options, trim_wake_options
 from .periodic import PeriodicWake, WakeNewtonError
 from .problem import WakeProblem
+from .marching import MarchResult, march_wake
 from .relaxation import WakeConvergenceError, WakeSystem, relax_wake, rigid_helix
 from .solution import WakeSolution, fit_linear_inflow
 from .solve import continue_wake, solve_wake
@@ -44,6 +46,8 @@ __all__ = [
     "trim_wake_options",
     "landgrebe_tip_vortex",
     "make_grid",
+    "MarchResult",
+    "march_wake",
     "relax_wake",
     "rigid_helix",
     "solve_wake",

@@ -58,7 +58,7 @@ from .biot_savart import PairCores
 from .geometry import core_radius
 
 __all__ = ["CRITICAL_CORE_RATIO", "LAMB_OSEEN_PEAK_RADIUS", "MERGING_FACTOR", "LOCAL_AGE", "LINE_KEY",
-           "node_pair_cores"]
+           "node_pair_cores", "blade_pair_cores"]
 
 #: Critical a/b of two co-rotating Lamb–Oseen vortices for merging (Le Dizès & Verga 2002).
 CRITICAL_CORE_RATIO = 0.22
@@ -95,13 +95,40 @@ def node_pair_cores(system, n_segments_per_line: int, n_segments: int) -> PairCo
         segments of each azimuth, flattened the same way (shape (n_ψ n_tr n_free,) and
         (n_ψ n_segments,)).
     """
+    azimuths = np.arange(system.grid.n_psi)[:, None]
+    return blade_pair_cores(system, azimuths, np.zeros(1, dtype=int), n_segments_per_line, n_segments)
+
+
+def blade_pair_cores(system, azimuths: np.ndarray, blades: np.ndarray, n_segments_per_line: int,
+                     n_segments: int) -> PairCores:
+    """The `PairCores` of the free nodes of some blades, in m configurations, seeing
+    the segments of `WakeSystem.blade_segment_set`.
+
+    Parameters
+    ----------
+    system : WakeSystem
+    azimuths : ndarray of int, shape (m, n_b)
+        Azimuth index of each point blade in each configuration (it fixes the
+        strength, and so the core, each node was trailed with).
+    blades : ndarray of int, shape (n_b,)
+        Which blades the points belong to (their vortex lines' keys).
+    n_segments_per_line, n_segments : int
+        As for `node_pair_cores`.
+
+    Returns
+    -------
+    PairCores
+        For the points (m, n_b, n_tr, n_free) and the segments (m, n_segments), each
+        flattened in that order.
+    """
     g = system.grid
-    n_psi, ntr, nf = g.n_psi, system.n_trailers, g.n_free
+    m, ntr, nf = azimuths.shape[0], system.n_trailers, g.n_free
     k = np.arange(nf)
-    released = (np.arange(n_psi)[:, None] - k[None, :]) % n_psi
-    strength = np.moveaxis(system.gamma[released], -1, 1)  # (n_ψ, n_tr, n_free)
+    released = (azimuths[:, :, None] - k) % g.n_psi  # (m, n_b, n_free)
+    strength = np.moveaxis(system.gamma[released], -1, 2)  # (m, n_b, n_tr, n_free)
     point_core = core_radius(k * g.dpsi, strength, system.omega, system.initial_cores(), viscosity=system.viscosity)
-    point_key = np.arange(ntr)[:, None] * LINE_KEY + k[None, :]  # line t of blade 0
+    line = np.asarray(blades)[:, None] * ntr + np.arange(ntr)[None, :]  # (n_b, n_tr)
+    point_key = line[:, :, None] * LINE_KEY + k  # (n_b, n_tr, n_free)
     n_lines = g.n_blades * ntr
     ks = np.arange(n_segments_per_line) + 0.5
     segment_key = (np.arange(n_lines)[:, None] * LINE_KEY + ks[None, :]).ravel()
@@ -109,6 +136,6 @@ def node_pair_cores(system, n_segments_per_line: int, n_segments: int) -> PairCo
     factor[: segment_key.size] = MERGING_FACTOR**2
     key = np.full(n_segments, -1e300)
     key[: segment_key.size] = segment_key
-    return PairCores(point_core=point_core.ravel(), point_key=np.broadcast_to(point_key, (n_psi, ntr, nf)).ravel(),
-                     segment_factor=np.tile(factor, n_psi), segment_key=np.tile(key, n_psi),
+    return PairCores(point_core=point_core.ravel(), point_key=np.broadcast_to(point_key, point_core.shape).ravel(),
+                     segment_factor=np.tile(factor, m), segment_key=np.tile(key, m),
                      window=max(1.0, round(LOCAL_AGE / g.dpsi)))

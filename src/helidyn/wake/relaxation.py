@@ -67,14 +67,18 @@ class WakeConvergenceError(HelidynError, RuntimeError):
     ----------
     rms_history : ndarray
         RMS(Δr)/R of every iteration done.
+    march_periodicity : ndarray
+        The change over each revolution of a wake marched in time before the solve
+        (`helidyn.wake.marching.MarchResult.periodicity`); empty without one.
     """
 
-    def __init__(self, message: str, rms_history=()):
+    def __init__(self, message: str, rms_history=(), march_periodicity=()):
         self.rms_history = np.asarray(rms_history, dtype=float)
+        self.march_periodicity = np.asarray(march_periodicity, dtype=float)
         super().__init__(message)
 
     def __reduce__(self):
-        return (type(self), (self.args[0], self.rms_history))
+        return (type(self), (self.args[0], self.rms_history, self.march_periodicity))
 
 
 @dataclass(frozen=True)
@@ -175,7 +179,9 @@ class WakeSystem:
 
     # ------------------------------------------------------------------ geometry
     def extended(self, geometry: np.ndarray) -> np.ndarray:
-        """Nodes with the extension turns appended, shape (n_ψ, n_tr, n_ζ + n_ext n_ψ, 3)."""
+        """Nodes with the extension turns appended, shape (m, n_tr, n_ζ + n_ext n_ψ, 3),
+        of nodes (m, n_tr, n_ζ, 3): the reference blade's at each azimuth, or each blade's
+        at one instant."""
         g = self.grid
         n, K = g.n_psi, g.n_zeta - 1
         if g.extension_turns == 0:
@@ -204,26 +210,48 @@ class WakeSystem:
         starts, ends : ndarray, shape (n_ψ, n_s, 3)
         gamma, core : ndarray, shape (n_ψ, n_s)
         """
-        g = self.grid
-        ext = self.extended(geometry)
         idx = self._blade_index()
-        nodes = ext[idx]  # (n_ψ, Nb, n_tr, n_tot, 3)
+        return self.blade_segment_set(self.extended(geometry)[idx], idx, for_elements=for_elements)
+
+    def blade_segment_set(self, nodes: np.ndarray, azimuths: np.ndarray, *, for_elements: bool = False):
+        """The segments of given vortex lines of every blade, and the blade segments.
+
+        Parameters
+        ----------
+        nodes : ndarray, shape (m, Nb, n_tr, n_tot, 3)
+            Free-vortex nodes of each blade with the extension turns, in m
+            configurations [m] (`segments`: the periodic wake at each azimuth; a
+            time-marched wake, `helidyn.wake.marching`: one instant).
+        azimuths : ndarray of int, shape (m, Nb)
+            Azimuth index of each blade in each configuration: it fixes the strength
+            trailed at each segment's release and the blade segments.
+        for_elements : bool
+            The set the blade elements see (`element_segments`, young segments off).
+
+        Returns
+        -------
+        starts, ends : ndarray, shape (m, n_s, 3)
+        gamma, core : ndarray, shape (m, n_s)
+        """
+        g = self.grid
+        m = nodes.shape[0]
         nseg = nodes.shape[3] - 1
         k = np.arange(nseg)
-        src = (idx[:, :, None] - k) % g.n_psi  # release time of segment k, (n_ψ, Nb, nseg)
-        gam = np.moveaxis(self.gamma[src], -1, 2)  # (n_ψ, Nb, n_tr, nseg)
+        src = (azimuths[:, :, None] - k) % g.n_psi  # release time of segment k, (m, Nb, nseg)
+        gam = np.moveaxis(self.gamma[src], -1, 2)  # (m, Nb, n_tr, nseg)
         extra = self.blade_segments
         if for_elements and self.element_segments is not None:
             gam = np.where(k < self.near_ages, 0.0, gam)
             extra = self.element_segments
         core = core_radius((k + 0.5) * g.dpsi, gam, self.omega, self.initial_cores(for_elements),
                            viscosity=self.viscosity)  # trailer axis −2 of gam
-        starts = nodes[..., :-1, :].reshape(g.n_psi, -1, 3)
-        ends = nodes[..., 1:, :].reshape(g.n_psi, -1, 3)
-        gam = gam.reshape(g.n_psi, -1)
-        core = core.reshape(g.n_psi, -1)
+        starts = nodes[..., :-1, :].reshape(m, -1, 3)
+        ends = nodes[..., 1:, :].reshape(m, -1, 3)
+        gam = gam.reshape(m, -1)
+        core = core.reshape(m, -1)
         if extra is not None:
-            bs, be, bg, bc = extra
+            rows = azimuths[:, 0]
+            bs, be, bg, bc = (part[rows] for part in extra)
             starts = np.concatenate([starts, bs], axis=1)
             ends = np.concatenate([ends, be], axis=1)
             gam = np.concatenate([gam, bg], axis=1)

@@ -119,6 +119,10 @@ class WakeSolution:
     near_wake_inflow : float or None
         Uniform inflow over ΩR that convects the near-wake sheet (the wake's mean inflow
         at the blade elements, of the last circulation pass).
+    march_periodicity : ndarray or None
+        The change over each revolution of the wake marched in time at the start
+        (`solve_wake`'s `march_revolutions`, `helidyn.wake.marching`), RMS over R;
+        None without a march.
     """
 
     aircraft: str
@@ -156,6 +160,7 @@ class WakeSolution:
     options: dict = field(repr=False)
     peak_elements: np.ndarray | None = field(default=None, repr=False)
     near_wake_inflow: float | None = None
+    march_periodicity: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def mean_inflow(self) -> float:

@@ -62,6 +62,7 @@ from ..physics.inflow import momentum_inflow
 from .circulation import blade_kinematics, bound_circulation, element_loads
 from .continuation import continue_in_core
 from .geometry import KINEMATIC_VISCOSITY, core_radius, make_grid
+from .marching import march_wake
 from .periodic import PeriodicWake, WakeNewtonError
 from .problem import WakeProblem
 from .relaxation import WakeConvergenceError, check_far_wake_velocity, relax_wake, rigid_helix
@@ -144,6 +145,7 @@ def solve_wake(
     newton_steps: int | None = None,
     core_continuation: float | None = None,
     coarse_dpsi: float | None = None,
+    march_revolutions: int = 0,
     progress: bool = True,
 ) -> WakeSolution:
     """Free-vortex wake of a trimmed rotor and the inflow it induces.
@@ -314,6 +316,13 @@ def solve_wake(
         10° wakes where the continuation from the helix wanders (UH-60A, μ = 0.15, from
         15°: 155 s in all) and loses others; at the Bo105's μ = 0.05 it reaches another
         periodic wake than the core continuation's (the module notes).
+    march_revolutions : int
+        Start the first circulation pass from the wake marched this many rotor
+        revolutions in time (`helidyn.wake.marching`) from the rigid helix (or the warm
+        start), that pass's circulation held; 0 (default): from the helix. Where the
+        marched wake settles it is the periodic wake the flow reaches, and it starts
+        the relaxation and the periodic solve there (measurements in the module notes
+        of `helidyn.wake.marching`).
     progress : bool
         Show progress bars (tqdm).
 
@@ -347,10 +356,11 @@ def solve_wake(
     check_far_wake_velocity(far_wake_velocity)
     if newton_method not in ("newton", "continuation"):
         raise ValueError(f"newton_method must be 'newton' or 'continuation'; got {newton_method!r}")
-    if newton_steps is not None:
-        from .._checks import count
+    from .._checks import count
 
+    if newton_steps is not None:
         count("newton_steps", newton_steps, 1)
+    count("march_revolutions", march_revolutions, 0)
     continuation = bool(newton) and newton_method == "continuation"
     t0 = time.perf_counter()
     sequenced = coarse_dpsi is not None and warm_start is None
@@ -401,6 +411,11 @@ def solve_wake(
             gamma_el = warm_gamma
     system = build(gamma_el, lam0)
     geometry = rigid_helix(system, lam0 * Om * R) if warm_start is None else geometry0
+    march_periodicity = None
+    if march_revolutions:
+        geometry, system, gamma_el, march_periodicity = _marched(
+            problem, build, system, geometry, gamma_el, march_revolutions,
+            circulation_relaxation if circulation_loop else 0.0, progress)
     history: list[float] = []
     changes: list[float] = []
     iterations = 0
@@ -416,7 +431,7 @@ def solve_wake(
                    newton=newton, newton_start=newton_start, newton_tolerance=newton_tolerance,
                    newton_method=newton_method, newton_steps=newton_steps,
                    core_continuation=None if core_continuation is None else float(core_continuation),
-                   coarse_dpsi=float(coarse_dpsi) if sequenced else None,
+                   coarse_dpsi=float(coarse_dpsi) if sequenced else None, march_revolutions=int(march_revolutions),
                    rates=None if rates is None else tuple(float(r) for r in rates))
     bar = None
     if progress:
@@ -456,7 +471,7 @@ def solve_wake(
             if newton and change < newton_start:
                 periodic = PeriodicWake(problem, geometry, gamma_el, lam_mean, last_peak[0])
                 try:
-                    periodic.solve(tolerance=newton_tolerance, method=newton_method, max_steps=newton_steps)
+                    _periodic_solve(periodic, newton_tolerance, newton_method, newton_steps, bool(march_revolutions))
                     if core_continuation is not None:
                         periodic, _ = continue_in_core(periodic, rc0, progress=None if bar is None else (
                             lambda step: bar.set_postfix(core=f"{step.core_radius:.3g} m", newton=step.newton_steps)))
@@ -473,6 +488,10 @@ def solve_wake(
                 break
             gamma_el = gamma_el + circulation_relaxation * (new_el - gamma_el)
             system = build(gamma_el, lam_mean)
+    except WakeConvergenceError as err:
+        if march_periodicity is None:
+            raise
+        raise WakeConvergenceError(str(err), err.rms_history, march_periodicity) from None
     finally:
         if bar is not None:
             bar.close()
@@ -480,19 +499,20 @@ def solve_wake(
         raise WakeConvergenceError(
             f"circulation loop did not converge in {max_circulation_iterations} passes: bound-circulation change "
             f"{changes[-1]:.2e} (tolerance {circulation_tolerance:.1e}); changes: {', '.join(f'{c:.1e}' for c in changes[-5:])}",
-            history,
+            history, () if march_periodicity is None else march_periodicity,
         )
     return _solution(model, trim_result, problem, system, geometry, gamma_el, loads, options=options,
                      history=history, changes=changes, iterations=iterations, elapsed=time.perf_counter() - t0,
-                     peak=last_peak[0], near_wake_inflow=lam_mean)
+                     peak=last_peak[0], near_wake_inflow=lam_mean, march_periodicity=march_periodicity)
 
 
 def _solution(model, trim_result, problem: WakeProblem, system, geometry, gamma_el, loads, *, options: dict,
-              history, changes, iterations: int, elapsed: float, peak, near_wake_inflow: float) -> WakeSolution:
+              history, changes, iterations: int, elapsed: float, peak, near_wake_inflow: float,
+              march_periodicity=None) -> WakeSolution:
     """The `WakeSolution` of a converged wake: nodes `geometry` (n_ψ, n_tr, n_ζ, 3) [m]
     of the reference blade, its bound circulation `gamma_el` (n_ψ, n_a) [m²/s], the
     `WakeSystem` built from it and the blade `loads` with the wake's inflow (None:
-    computed here)."""
+    computed here); the periodicity of a march at the start, if any."""
     rm, grid, kin = model.rotor, problem.grid, problem.kinematics
     R, Om, nb, n_psi = rm.radius, rm.omega, rm.n_blades, problem.grid.n_psi
     blade_idx = problem.blade_index
@@ -555,6 +575,7 @@ def _solution(model, trim_result, problem: WakeProblem, system, geometry, gamma_
         options=options,
         peak_elements=np.asarray(peak),
         near_wake_inflow=near_wake_inflow,
+        march_periodicity=None if march_periodicity is None else np.asarray(march_periodicity),
     )
 
 
@@ -685,6 +706,40 @@ def _with_peaks_of(periodic: PeriodicWake, peak, tolerance: float) -> PeriodicWa
         except WakeNewtonError:
             periodic.solve(tolerance=tolerance, method="continuation", max_steps=200)
     return periodic
+
+
+def _periodic_solve(periodic: PeriodicWake, tolerance: float, method: str, steps, marched: bool) -> None:
+    """`PeriodicWake.solve` by `method`; from a marched wake Newton's method first (the
+    marched wake is near the periodic wake where the march settles, and the
+    pseudo-time dynamics of the continuation need not have that wake as an attractor:
+    `helidyn.wake.marching`), `method` if Newton fails."""
+    if marched and method != "newton":
+        try:
+            periodic.solve(tolerance=tolerance, method="newton")
+            return
+        except WakeNewtonError:
+            pass
+    periodic.solve(tolerance=tolerance, method=method, max_steps=steps)
+
+
+def _marched(problem: WakeProblem, build, system, geometry, gamma_el, revolutions: int, circulation_relaxation: float,
+             progress: bool):
+    """The wake marched `revolutions` in time from `geometry` (`march_wake`), the bound
+    circulation renewed after each revolution with that revolution's inflow
+    (under-relaxed by `circulation_relaxation`; 0: held); (geometry, system, Γ, the
+    march's periodicity)."""
+    state = {"gamma": gamma_el}
+
+    def update(revolution):
+        lam_w, _ = problem.element_inflow(state["system"], revolution)
+        state["gamma"] = state["gamma"] + circulation_relaxation * (problem.circulation(lam_w) - state["gamma"])
+        state["system"] = build(state["gamma"], float(lam_w.mean()))
+        return state["system"]
+
+    state["system"] = system
+    marched = march_wake(system, geometry, revolutions=revolutions, progress=progress,
+                         update=update if circulation_relaxation > 0.0 else None)
+    return marched.geometry, marched.system, state["gamma"], marched.periodicity
 
 
 def _check_coarse_grid(coarse_dpsi, dpsi: float, newton: bool, core_continuation) -> None:

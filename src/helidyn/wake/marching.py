@@ -1,0 +1,273 @@
+"""The free wake marched in time: each blade's vortex lines convected step by step.
+
+The periodic wake (`helidyn.wake.relaxation`, `helidyn.wake.periodic`) asks for a
+geometry r(ψ, ζ) that repeats every revolution; the relaxation and the
+pseudo-transient continuation reach it by iterating the whole revolution at once, in a
+pseudo-time that has nothing to do with the flow's. Marched in physical time the wake
+forgets its start as the flow carries it away: after the free turns' wake age every
+free node has been released and convected with the velocities of the wake it lives
+in, so whatever is left of the start is in the far wake, and a periodic wake that
+the flow settles to appears by itself. One that never appears is an answer too: a
+wake that stays aperiodic in time (Bhagwat & Leishman, "Stability, consistency and
+convergence of time-marching free-vortex rotor wake algorithms", JAHS 46(1), 2001,
+march the same equations; Leishman, Bhagwat & Bagai, J. Aircraft 39(5), 2002,
+discuss the wake's physical instabilities).
+
+Each blade b carries its own nodes X_b(ζ_k), k = 0 … n_ζ − 1, at the instant t_n,
+ψ_n = nΔψ, with Δt = Δψ/Ω and Δζ = Δψ, so that node k − 1 of step n is node k of
+step n + 1 (the node is the same fluid particle, one step older). Heun's
+predictor–corrector along those particle paths (second order in Δt):
+
+    predictor  X̃_{n+1,k} = X_{n,k−1} + Δt V_{n,k−1}
+    corrector  X_{n+1,k} = X_{n,k−1} + ½ Δt (V_{n,k−1} + Ṽ_{n+1,k})
+    release    X_{n+1,0} = the blade's roll-up point at ψ_{n+1}
+
+V the velocity of `WakeSystem.node_velocity`: free stream, body-rate term and the
+velocity induced at the instant by every blade's own vortex lines and the blade
+segments (with `WakeSystem.merging`, through the merging cores). The far wake
+convects with the blade-mean velocity of the last free node averaged over the last
+n_ψ/Nb steps (each azimuth once: the periodic wake's azimuth mean). The bound
+circulation, and so every trailed strength and core, is the `WakeSystem`'s, a
+function of the azimuth of release: the march answers whether the geometry settles
+with the loads held (the circulation loop is `helidyn.solve_wake`'s).
+
+Measures, at the end of each revolution: the change of blade 1's wake over the
+revolution, RMS over the free nodes of r_{rev}(ψ_j, ζ_k) − r_{rev−1}(ψ_j, ζ_k), over
+R (a periodic wake: 0), and the spread between the blades, each blade's nodes
+against blade 1's when it passed the same azimuth in the revolution (a wake periodic
+with the blade passage: 0).
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._checks import count, positive
+from .biot_savart import grouped_velocity
+from .merging import blade_pair_cores
+from .relaxation import WakeSystem
+
+__all__ = ["MarchResult", "march_wake"]
+
+
+@dataclass(frozen=True)
+class MarchResult:
+    """A wake marched in time (module notes).
+
+    Attributes
+    ----------
+    geometry : ndarray, shape (n_ψ, n_tr, n_ζ, 3)
+        Blade 1's nodes at each azimuth of the last revolution, hub axes [m]: the
+        periodic wake's unknowns, as a start for `helidyn.wake.PeriodicWake`.
+    blades : ndarray, shape (Nb, n_tr, n_ζ, 3)
+        Every blade's nodes at the last instant [m].
+    periodicity : ndarray, shape (revolutions,)
+        RMS change of blade 1's free nodes over each revolution, over R (the first
+        against the start).
+    blade_spread : ndarray, shape (revolutions,)
+        RMS difference, over R, between each blade's free nodes at the end of each
+        revolution and blade 1's at the same azimuth in that revolution.
+    steps : int
+        Time steps taken (Δt = Δψ/Ω each).
+    corrector_passes : float
+        Corrector passes per step, on average.
+    system : WakeSystem
+        The system of the last revolution (the given one without `update`).
+    elapsed : float
+        Wall time [s].
+    """
+
+    geometry: np.ndarray
+    blades: np.ndarray
+    periodicity: np.ndarray
+    blade_spread: np.ndarray
+    steps: int
+    corrector_passes: float
+    system: WakeSystem
+    elapsed: float
+
+
+def march_wake(system: WakeSystem, geometry, *, revolutions: int = 10, update=None,
+               corrector_tolerance: float = 1e-6, max_correctors: int = 10, progress: bool = False) -> MarchResult:
+    """March the free wake of `system` in time from a periodic geometry (module notes).
+
+    Parameters
+    ----------
+    system : WakeSystem
+        Strengths, cores, release points and blade segments (held, or renewed by
+        `update`).
+    geometry : array_like, shape (n_ψ, n_tr, n_ζ, 3)
+        Blade 1's nodes at each azimuth [m] (a rigid helix, a relaxed wake): at the
+        start blade b's nodes are those of azimuth (b − 1) n_ψ/Nb.
+    revolutions : int
+        Rotor revolutions to march (n_ψ steps each).
+    update : callable, optional
+        ``update(geometry) -> WakeSystem``, called at the end of each revolution but
+        the last with blade 1's nodes of that revolution (n_ψ, n_tr, n_ζ, 3): the
+        system of the next revolution (e.g. the bound circulation with the inflow of
+        that wake, `helidyn.solve_wake`'s circulation loop). On the same grid.
+    corrector_tolerance : float
+        Each step's corrector is repeated until the nodes change by less than this,
+        RMS over R.
+    max_correctors : int
+        Corrector passes allowed per step.
+    progress : bool
+        Show a tqdm bar over the revolutions.
+
+    Returns
+    -------
+    MarchResult
+
+    Raises
+    ------
+    ValueError
+        If `geometry` does not have the system's shape or is not finite, a count is
+        not a positive integer or `corrector_tolerance` not positive (each named), or
+        `update` returns a system on another grid.
+    FloatingPointError
+        If the marched wake stops being finite (the step named).
+    """
+    count("revolutions", revolutions, 1, type_error=ValueError)
+    count("max_correctors", max_correctors, 1, type_error=ValueError)
+    positive("corrector_tolerance", corrector_tolerance)
+    grid = system.grid
+    start = np.array(geometry, dtype=float)
+    shape = (grid.n_psi, system.n_trailers, grid.n_zeta, 3)
+    if start.shape != shape:
+        raise ValueError(f"geometry must have shape {shape} (n_psi, n_tr, n_zeta, 3); got {start.shape}")
+    if not np.all(np.isfinite(start)):
+        raise ValueError("geometry must be finite")
+    t0 = time.perf_counter()
+    azimuths = (np.arange(grid.n_psi)[:, None] + grid.shift * np.arange(grid.n_blades)) % grid.n_psi  # (n_ψ, Nb)
+    blades = start[azimuths[0]]
+    blades[:, :, 0] = system.release[azimuths[0]]
+    far = _FarWakeVelocity(system)
+    previous = start
+    periodicity, spread = [], []
+    corrector_passes = 0
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=int(revolutions), desc="wake march", leave=False)
+    try:
+        for rev in range(int(revolutions)):
+            if rev and update is not None:
+                system = _updated(update, previous, grid)
+            revolution = np.empty_like(start)
+            for j in range(grid.n_psi):
+                revolution[j] = blades[0]
+                blades, passes = _step(system, blades, j, azimuths, far, corrector_tolerance, max_correctors)
+                corrector_passes += passes
+                if not np.all(np.isfinite(blades)):
+                    raise FloatingPointError(f"the marched wake is no longer finite at step {rev * grid.n_psi + j + 1}")
+            periodicity.append(_rms(revolution - previous, grid.n_free) / system.radius)
+            spread.append(_rms(blades - revolution[azimuths[0]], grid.n_free) / system.radius)
+            previous = revolution
+            if bar is not None:
+                bar.update(1)
+                bar.set_postfix(periodicity=f"{periodicity[-1]:.2e}")
+    finally:
+        if bar is not None:
+            bar.close()
+    steps = int(revolutions) * grid.n_psi
+    return MarchResult(geometry=previous, blades=blades, periodicity=np.array(periodicity),
+                       blade_spread=np.array(spread), steps=steps, corrector_passes=corrector_passes / steps,
+                       system=system, elapsed=time.perf_counter() - t0)
+
+
+def _updated(update, geometry: np.ndarray, grid) -> WakeSystem:
+    """`update(geometry)`, checked to be a `WakeSystem` on `grid`."""
+    system = update(geometry)
+    if not isinstance(system, WakeSystem) or system.grid != grid:
+        raise ValueError("update must return a WakeSystem on the marched wake's grid")
+    return system
+
+
+def _rms(difference: np.ndarray, n_free: int) -> float:
+    """RMS length of the free nodes' difference vectors (node axis −2) [m]."""
+    return float(np.sqrt(np.mean(np.sum(difference[..., :n_free, :] ** 2, axis=-1))))
+
+
+def _step(system: WakeSystem, blades: np.ndarray, j: int, azimuths: np.ndarray, far, tolerance: float,
+          max_correctors: int) -> tuple[np.ndarray, int]:
+    """Every blade's nodes one step on, from azimuth index j to j + 1 (module notes),
+    and the corrector passes taken."""
+    h = system.grid.dpsi / system.omega
+    v_now = instant_velocity(system, blades, azimuths[j], far.update)
+    now = v_now[:, :, 1:] + v_now[:, :, :-1]  # V_{n,k} + V_{n,k−1}, k = 1 … n_ζ − 1
+    nxt = azimuths[(j + 1) % system.grid.n_psi]
+    release = system.release[nxt]
+    new = _convect(blades, 0.5 * h * now, release)
+    for passes in range(1, max_correctors + 1):
+        v_new = instant_velocity(system, new, nxt, far.current)
+        corrected = _convect(blades, 0.25 * h * (now + v_new[:, :, 1:] + v_new[:, :, :-1]), release)
+        change = _rms(corrected - new, system.grid.n_zeta) / system.radius
+        new = corrected
+        if change < tolerance:
+            break
+    return new, passes
+
+
+def _convect(blades: np.ndarray, increments: np.ndarray, release: np.ndarray) -> np.ndarray:
+    """X_{n+1,k} = X_{n,k−1} + increment_k (k ≥ 1, increments (Nb, n_tr, n_ζ − 1, 3)),
+    X_{n+1,0} = release (Nb, n_tr, 3)."""
+    out = np.empty_like(blades)
+    out[:, :, 1:] = blades[:, :, :-1] + increments
+    out[:, :, 0] = release
+    return out
+
+
+def instant_velocity(system: WakeSystem, blades: np.ndarray, azimuths: np.ndarray, far_velocity) -> np.ndarray:
+    """V at every blade's nodes at one instant, shape (Nb, n_tr, n_ζ, 3) [m/s].
+
+    Parameters
+    ----------
+    system : WakeSystem
+    blades : ndarray, shape (Nb, n_tr, n_ζ, 3)
+        Every blade's nodes [m].
+    azimuths : ndarray of int, shape (Nb,)
+        Each blade's azimuth index.
+    far_velocity : callable
+        Of the blade-mean fluid velocity at each trailer's last free node (n_tr, 3),
+        gives the far wake's convection velocity (n_tr, 3).
+    """
+    grid = system.grid
+    nb, ntr, nf = grid.n_blades, system.n_trailers, grid.n_free
+    nodes = system.extended(blades)[None]
+    starts, ends, gam, core = system.blade_segment_set(nodes, azimuths[None])
+    points = blades[:, :, :nf].reshape(-1, 3)
+    pair = None
+    if system.merging:
+        pair = blade_pair_cores(system, azimuths[None], np.arange(nb), nodes.shape[3] - 1, starts.shape[1])
+    induced = grouped_velocity(points, np.array([0, points.shape[0]]), starts[0], ends[0], gam[0], core[0],
+                               np.array([0, starts.shape[1]]), kernel=system.kernel, pair_cores=pair)
+    v = induced.reshape(nb, ntr, nf, 3) + system.free_stream
+    out = np.empty_like(blades)
+    out[:, :, :nf] = v
+    out[:, :, nf:] = far_velocity(v[:, :, nf - 1].mean(axis=0))[None, :, None, :]
+    return out - np.cross(system.rates, blades)
+
+
+class _FarWakeVelocity:
+    """The far wake's convection velocity: the blade-mean end velocity of the last
+    n_ψ/Nb steps (module notes), per trailer or the tip vortex's for all."""
+
+    def __init__(self, system: WakeSystem):
+        self._window = max(1, system.grid.shift)
+        self._tip = system.far_wake_velocity == "tip"
+        self._history: list[np.ndarray] = []
+
+    def update(self, end: np.ndarray) -> np.ndarray:
+        """Record this step's end velocity (n_tr, 3) and return the convection velocity."""
+        self._history = (self._history + [np.array(end)])[-self._window:]
+        return self.current(end)
+
+    def current(self, end: np.ndarray) -> np.ndarray:
+        """The convection velocity of the recorded steps (`end` only before any)."""
+        mean = np.mean(self._history, axis=0) if self._history else np.asarray(end)
+        return np.broadcast_to(mean[:1], mean.shape) if self._tip else mean
+
