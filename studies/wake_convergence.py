@@ -12,14 +12,17 @@ failure in the last column.
 
     python studies/wake_convergence.py [--aircraft uh60a,bo105] [--mu 0.05,0.1,...]
         [--grids 15:2:2,10:2:2] [--merging/--no-merging] [--continuation CHORDS]
-        [--far-wake trailer|tip] [--coarse DEG] [--root-core CHORDS] [--smoke] [--out DIR]
+        [--far-wake trailer|tip] [--coarse DEG] [--root-core CHORDS] [--march REVS]
+        [--smoke] [--out DIR]
 
 ``--continuation 0.3``: solve each wake first with a 0.3-chord core and follow it down
 to the physical core (`helidyn.wake.continuation`). ``--far-wake tip``: every
 trailer's far wake convected with the tip vortex's end velocity instead of its own.
 ``--coarse 15``: grids finer than 15° start from the wake solved on the 15° grid
 (`helidyn.wake.sequencing`). ``--root-core 0.1``: the root vortex on the tip
-vortex's 0.1-chord core instead of its own half chord (the default).
+vortex's 0.1-chord core instead of its own half chord (the default). ``--march 30``:
+start from the wake marched 30 revolutions in time (`helidyn.wake.marching`), and draw
+its change per revolution: where that falls the flow settles to a periodic wake.
 
 A grid is Δψ[deg]:free turns:far turns. Writes wake_convergence.csv and
 wake_convergence.pdf (the table; the relaxation's RMS histories; λ0 over Pitt–Peters'
@@ -48,7 +51,7 @@ from helidyn.wake import PeriodicWake, WakeConvergenceError, physical_core_wake_
 from helidyn.wake.circulation import blade_kinematics
 
 COLUMNS = ("aircraft", "mu", "dpsi_deg", "free_turns", "far_turns", "merging", "far_wake", "coarse_dpsi_deg",
-           "continuation_chords", "root_core_chords",
+           "continuation_chords", "root_core_chords", "march_revolutions", "march_periodicity",
            "relaxation_iterations",
            "relaxation_rms", "rms", "circulation_change", "time_s", "lambda0", "lambda0_pp",
            "kx", "kx_drees", "ct", "failure")
@@ -90,29 +93,34 @@ def drees_kx(mu: float, lam: float) -> float:
 
 
 def run_case(model, trim_result, mu, grid, merging: bool, continuation: float | None = None,
-             far_wake: str = "trailer", coarse: float | None = None, root_core: float = 0.5) -> dict:
+             far_wake: str = "trailer", coarse: float | None = None, root_core: float = 0.5,
+             march: int = 0) -> dict:
     """One row of the table (see the module notes); `continuation` the start core
     [chords] of a core continuation, or None; `far_wake` the far-wake closure,
-    `coarse` the Δψ [deg] of grid sequencing and `root_core` the root vortex's r_c0
-    [chords] (`physical_core_wake_options`' `far_wake_velocity`, `coarse_dpsi_deg`
-    and `root_core`)."""
+    `coarse` the Δψ [deg] of grid sequencing, `root_core` the root vortex's r_c0
+    [chords] and `march` the revolutions marched in time at the start
+    (`physical_core_wake_options`' `far_wake_velocity`, `coarse_dpsi_deg`,
+    `root_core` and `march_revolutions`)."""
     dpsi, free, far = grid
     options = physical_core_wake_options(model, dpsi_deg=dpsi, free_turns=free, far_turns=far,
                                          continuation_core=continuation, far_wake_velocity=far_wake,
-                                         coarse_dpsi_deg=coarse, root_core=root_core)
+                                         coarse_dpsi_deg=coarse, root_core=root_core, march_revolutions=march)
     options["vortex_merging"] = merging
     row = dict(aircraft=model.aircraft.name, mu=mu, dpsi_deg=dpsi, free_turns=free, far_turns=far, merging=merging,
                far_wake=far_wake, coarse_dpsi_deg="" if options["coarse_dpsi"] is None else coarse,
-               continuation_chords="" if continuation is None else continuation, root_core_chords=root_core)
+               continuation_chords="" if continuation is None else continuation, root_core_chords=root_core,
+               march_revolutions=march, march_periodicity=math.nan, march=np.zeros(0))
     t0 = time.perf_counter()
     try:
         sol = solve_wake(model, trim_result, progress=False, **options)
     except WakeConvergenceError as err:
         history = err.rms_history
+        _march_record(row, err.march_periodicity)
         row.update(history=history, relaxation_iterations=history.size, relaxation_rms=float(history[-1]) if history.size else math.nan,
                    time_s=time.perf_counter() - t0, failure=str(err))
         return row
     elapsed = time.perf_counter() - t0
+    _march_record(row, sol.march_periodicity)
     rms, change = converged_residual(model, trim_result, sol)
     lam0, _, lamc = sol.inflow_harmonics
     lam_free = -sol.free_stream[2] / (model.omega * model.rotor.radius)
@@ -122,6 +130,13 @@ def run_case(model, trim_result, mu, grid, merging: bool, continuation: float | 
                lambda0_pp=float(state_at(trim_result, 0.0)[0][model.layout.inflow_slice][0]), kx=float(lamc / lam0),
                ct=sol.thrust_coefficient, failure="")
     return row
+
+
+def _march_record(row: dict, periodicity) -> None:
+    """The march's change per revolution into the row (its last in the CSV column)."""
+    record = np.zeros(0) if periodicity is None else np.asarray(periodicity, dtype=float)
+    row["march"] = record
+    row["march_periodicity"] = float(record[-1]) if record.size else math.nan
 
 
 def _line(row: dict) -> str:
@@ -166,12 +181,13 @@ def table_lines(rows: list[dict]) -> list[str]:
         return format(v, fmt) if isinstance(v, float) and math.isfinite(v) else "-"
 
     out = [f"{'aircraft':<8} {'mu':>4}  {'grid':<11} {'merge':<5} {'from':>5} {'relax':>5} {'its RMS':>8} {'RMS':>8} "
-           f"{'dGamma':>8} {'time':>6} {'lambda0':>7} {'PP':>7} {'kx':>5} {'Drees':>5} {'CT':>7}"]
+           f"{'dGamma':>8} {'march':>7} {'time':>6} {'lambda0':>7} {'PP':>7} {'kx':>5} {'Drees':>5} {'CT':>7}"]
     for row in rows:
         grid = f"{row['dpsi_deg']:g}deg {row['free_turns']}+{row['far_turns']}"
         out.append(f"{row['aircraft']:<8} {row['mu']:4.2f}  {grid:<11} {'on' if row['merging'] else 'off':<5} "
                    f"{_start(row):>5} {row.get('relaxation_iterations', '-'):>5} {f(row, 'relaxation_rms', '8.1e')} "
-                   f"{f(row, 'rms', '8.1e')} {f(row, 'circulation_change', '8.1e')} {f(row, 'time_s', '5.0f')}s "
+                   f"{f(row, 'rms', '8.1e')} {f(row, 'circulation_change', '8.1e')} {f(row, 'march_periodicity', '7.0e')} "
+                   f"{f(row, 'time_s', '5.0f')}s "
                    f"{f(row, 'lambda0', '7.4f')} {f(row, 'lambda0_pp', '7.4f')} {f(row, 'kx', '5.2f')} "
                    f"{f(row, 'kx_drees', '5.2f')} {f(row, 'ct', '7.5f')}")
         if row.get("failure"):
@@ -191,6 +207,8 @@ def figures(rows: list[dict]) -> list:
         "root vortex core r_c0: " + ", ".join(sorted({f"{r['root_core_chords']:g}" for r in rows})) + " chord"
         " (tip vortex: 0.1 chord).",
         *sorted({_sequencing_text(r) for r in rows}),
+        "march: the change of the wake marched in time at the start over its last revolution, RMS/R",
+        "(helidyn.wake.marching; '-' for none): small where the flow settles to a periodic wake.",
         "relax, its RMS: relaxation iterations before the pseudo-transient continuation and their last",
         "RMS(dr)/R. RMS, dGamma: the converged wake's RMS(dr)/R of one predictor-corrector pass and",
         "largest relative change of the bound circulation, evaluated afresh.",
@@ -199,7 +217,8 @@ def figures(rows: list[dict]) -> list:
         "CT: the rotor thrust coefficient with the wake's inflow.",
     ]
     pages = text_pages("Free wake with the physical core: convergence", lines)
-    fig, axes = plt.subplots(3, 1, figsize=A4, layout="constrained")
+    marched = [row for row in rows if row["march"].size]
+    fig, axes = plt.subplots(4 if marched else 3, 1, figsize=A4, layout="constrained")
     for row in rows:
         label = f"{row['aircraft']} mu {row['mu']:.2f}, {row['dpsi_deg']:g} deg {row['free_turns']}+{row['far_turns']}"
         style = "-" if not row.get("failure") else ":"
@@ -225,10 +244,24 @@ def figures(rows: list[dict]) -> list:
     axes[1].set(xlabel="advance ratio mu", ylabel="lambda0 / Pitt-Peters lambda0",
                 title="Mean inflow of the converged wakes")
     axes[2].set(xlabel="advance ratio mu", ylabel="k_x = lambda1c / lambda0", title="Longitudinal inflow gradient")
-    for ax in axes[1:]:
+    for ax in axes[1:3]:
         ax.legend(fontsize=7)
         ax.grid(alpha=0.3)
+    if marched:
+        _draw_marches(axes[3], marched)
     return pages + [fig]
+
+
+def _draw_marches(ax, rows: list[dict]) -> None:
+    """The marched wakes' change per revolution (dotted: the solve failed)."""
+    for row in rows:
+        label = f"{row['aircraft']} mu {row['mu']:.2f}, {row['dpsi_deg']:g} deg"
+        ax.semilogy(np.arange(1, row["march"].size + 1), row["march"], "-" if not row.get("failure") else ":",
+                    lw=0.8, label=label)
+    ax.set(xlabel="revolution marched in time", ylabel="change per revolution, RMS(dr)/R",
+           title="Wake marched in time at the start (dotted: the solve did not converge)")
+    ax.legend(fontsize=7, ncols=2)
+    ax.grid(alpha=0.3)
 
 
 def _by_grid(rows):
@@ -253,6 +286,8 @@ def main(argv=None) -> int:
                         help="start finer grids from the wake solved on this grid [deg] (default: from the helix)")
     parser.add_argument("--root-core", type=float, default=0.5, metavar="CHORDS",
                         help="initial core of the root vortex [chords] (default 0.5)")
+    parser.add_argument("--march", type=int, default=0, metavar="REVS",
+                        help="start from the wake marched this many revolutions in time (default 0: the helix)")
     parser.add_argument("--smoke", action="store_true", help="one case (UH-60A, mu 0.2, 15 deg, 1 free turn)")
     parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[1] / "reports")
     args = parser.parse_args(argv)
@@ -267,6 +302,8 @@ def main(argv=None) -> int:
             raise ValueError(f"--coarse must be a positive grid step [deg]; got {args.coarse:g}")
         if not args.root_core > 0.0:
             raise ValueError(f"--root-core must be a positive core radius [chords]; got {args.root_core:g}")
+        if args.march < 0:
+            raise ValueError(f"--march must be a number of revolutions >= 0; got {args.march}")
     except ValueError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
@@ -280,7 +317,7 @@ def main(argv=None) -> int:
             tr = trim(model, FlightCondition(speed=mu * model.omega * model.rotor.radius))
             for grid in grids:
                 row = run_case(model, tr, mu, grid, args.merging, args.continuation, args.far_wake, args.coarse,
-                               args.root_core)
+                               args.root_core, args.march)
                 print(_line(row), flush=True)
                 rows.append(row)
     path = args.out / "wake_convergence.csv"

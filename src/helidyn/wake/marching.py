@@ -144,7 +144,7 @@ def march_wake(system: WakeSystem, geometry, *, revolutions: int = 10, update=No
     azimuths = (np.arange(grid.n_psi)[:, None] + grid.shift * np.arange(grid.n_blades)) % grid.n_psi  # (n_ψ, Nb)
     blades = start[azimuths[0]]
     blades[:, :, 0] = system.release[azimuths[0]]
-    far = _FarWakeVelocity(system)
+    far = _FarWakeVelocity(system, start)
     previous = start
     periodicity, spread = [], []
     corrector_passes = 0
@@ -254,12 +254,17 @@ def instant_velocity(system: WakeSystem, blades: np.ndarray, azimuths: np.ndarra
 
 class _FarWakeVelocity:
     """The far wake's convection velocity: the blade-mean end velocity of the last
-    n_ψ/Nb steps (module notes), per trailer or the tip vortex's for all."""
+    n_ψ/Nb steps (module notes), per trailer or the tip vortex's for all; the steps
+    before the start are those of the start's periodic geometry (n_ψ, n_tr, n_ζ, 3)."""
 
-    def __init__(self, system: WakeSystem):
-        self._window = max(1, system.grid.shift)
+    def __init__(self, system: WakeSystem, start: np.ndarray):
+        grid = system.grid
+        self._window = max(1, grid.shift)
         self._tip = system.far_wake_velocity == "tip"
-        self._history: list[np.ndarray] = []
+        end = system.node_velocity(start)[:, :, grid.n_free - 1] + np.cross(system.rates, start[:, :, grid.n_free - 1])
+        blade_mean = np.stack([end[(i + grid.shift * np.arange(grid.n_blades)) % grid.n_psi].mean(axis=0)
+                               for i in range(-self._window, 0)])  # the steps before the first, in order
+        self._history = list(blade_mean)
 
     def update(self, end: np.ndarray) -> np.ndarray:
         """Record this step's end velocity (n_tr, 3) and return the convection velocity."""
@@ -267,7 +272,7 @@ class _FarWakeVelocity:
         return self.current(end)
 
     def current(self, end: np.ndarray) -> np.ndarray:
-        """The convection velocity of the recorded steps (`end` only before any)."""
-        mean = np.mean(self._history, axis=0) if self._history else np.asarray(end)
+        """The convection velocity of the recorded steps (`end` unused: the recorded
+        window holds the present step's)."""
+        mean = np.mean(self._history, axis=0)
         return np.broadcast_to(mean[:1], mean.shape) if self._tip else mean
-

@@ -74,7 +74,8 @@ def forward_flight_wake_options(model, *, fine: bool = False, core: float | None
 
 def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int = 2, far_turns: int = 2,
                                continuation_core: float | None = None, far_wake_velocity: str = "trailer",
-                               coarse_dpsi_deg: float | None = None, root_core: float | None = 0.5) -> dict:
+                               coarse_dpsi_deg: float | None = None, root_core: float | None = 0.5,
+                               march_revolutions: int = 0) -> dict:
     """Forward-flight free-wake settings with the physical core and vortex merging.
 
     The free vortices keep `solve_wake`'s physical core (Vatistas n = 2, 0.1 chord,
@@ -186,6 +187,9 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
     root_core : float or None
         r_c0 of the root vortex [chords] (`solve_wake`'s `root_core_radius`), default
         0.5; None: the tip vortex's physical core.
+    march_revolutions : int
+        Start from the wake marched this many revolutions in time, the circulation
+        renewed each revolution (`solve_wake`'s `march_revolutions`); 0: from the helix.
 
     Returns
     -------
@@ -204,6 +208,7 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
         positive("root_core", root_core, unit=" [chords]")
     if coarse_dpsi_deg is not None:
         positive("coarse_dpsi_deg", coarse_dpsi_deg, unit=" [deg]")
+    count("march_revolutions", march_revolutions, 0)
     sequenced = coarse_dpsi_deg is not None and float(coarse_dpsi_deg) > float(dpsi_deg) and continuation_core is None
     chord = float(np.mean(model.rotor.chord))
     return {"dpsi": math.radians(float(dpsi_deg)), "turns": int(free_turns) + int(far_turns),
@@ -213,7 +218,8 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
             "max_iterations": 300, "newton": True, "newton_method": "continuation", "newton_start": 1.0,
             "newton_steps": 200, "coarse_dpsi": math.radians(float(coarse_dpsi_deg)) if sequenced else None,
             "core_continuation": None if continuation_core is None else float(continuation_core) * chord,
-            "root_core_radius": None if root_core is None else float(root_core) * chord}
+            "root_core_radius": None if root_core is None else float(root_core) * chord,
+            "march_revolutions": int(march_revolutions)}
 
 
 def trim_wake_options(model, speed: float) -> dict:
