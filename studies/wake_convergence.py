@@ -2,8 +2,10 @@
 
 For each aircraft, advance ratio and wake grid, trims the aircraft in level flight
 (Pitt–Peters) and solves its free wake with the physical core, the circulation loop
-on and vortex merging (`helidyn.wake.physical_core_wake_options`): 300 relaxation
-iterations, then pseudo-transient continuation on the periodic wake equations. Each
+on and vortex merging (`helidyn.wake.physical_core_wake_options`): the wake marched
+30 revolutions in time from the helix, the circulation renewed each revolution, up to
+300 relaxation iterations, then the periodic wake equations solved (Newton where the
+march settled, else pseudo-transient continuation). Each
 row gives the relaxation's iterations and its last RMS(Δr)/R, the residual of the converged wake checked afresh (RMS(Δr)/R of one
 predictor–corrector pass and the largest relative change of the bound circulation,
 `helidyn.wake.PeriodicWake`), the time, and the inflow (λ0 against the trim's
@@ -20,9 +22,10 @@ to the physical core (`helidyn.wake.continuation`). ``--far-wake tip``: every
 trailer's far wake convected with the tip vortex's end velocity instead of its own.
 ``--coarse 15``: grids finer than 15° start from the wake solved on the 15° grid
 (`helidyn.wake.sequencing`). ``--root-core 0.1``: the root vortex on the tip
-vortex's 0.1-chord core instead of its own half chord (the default). ``--march 30``:
-start from the wake marched 30 revolutions in time (`helidyn.wake.marching`), and draw
-its change per revolution: where that falls the flow settles to a periodic wake.
+vortex's 0.1-chord core instead of its own half chord (the default). ``--march 0``:
+start from the helix instead of the wake marched 30 revolutions in time
+(`helidyn.wake.marching`); the march's change per revolution is drawn: where it falls
+the flow settles to a periodic wake.
 
 A grid is Δψ[deg]:free turns:far turns. Writes wake_convergence.csv and
 wake_convergence.pdf (the table; the relaxation's RMS histories; λ0 over Pitt–Peters'
@@ -94,7 +97,7 @@ def drees_kx(mu: float, lam: float) -> float:
 
 def run_case(model, trim_result, mu, grid, merging: bool, continuation: float | None = None,
              far_wake: str = "trailer", coarse: float | None = None, root_core: float = 0.5,
-             march: int = 0) -> dict:
+             march: int = 30) -> dict:
     """One row of the table (see the module notes); `continuation` the start core
     [chords] of a core continuation, or None; `far_wake` the far-wake closure,
     `coarse` the Δψ [deg] of grid sequencing, `root_core` the root vortex's r_c0
@@ -164,8 +167,12 @@ def _far_wake_text(row: dict) -> str:
 def _sequencing_text(row: dict) -> str:
     """How the row's wake started, in words."""
     if row.get("coarse_dpsi_deg"):
-        return f"start: the {row['coarse_dpsi_deg']:g} deg grid's wake interpolated (grid sequencing)."
-    return "start: rigid helix, 300 relaxation iterations."
+        start = f"start: the {row['coarse_dpsi_deg']:g} deg grid's wake interpolated (grid sequencing)"
+    else:
+        start = "start: rigid helix"
+    if row.get("march_revolutions"):
+        return start + f", marched {row['march_revolutions']} revolutions in time, then up to 300 relaxation iterations."
+    return start + ", 300 relaxation iterations."
 
 
 def _start(row: dict) -> str:
@@ -286,8 +293,8 @@ def main(argv=None) -> int:
                         help="start finer grids from the wake solved on this grid [deg] (default: from the helix)")
     parser.add_argument("--root-core", type=float, default=0.5, metavar="CHORDS",
                         help="initial core of the root vortex [chords] (default 0.5)")
-    parser.add_argument("--march", type=int, default=0, metavar="REVS",
-                        help="start from the wake marched this many revolutions in time (default 0: the helix)")
+    parser.add_argument("--march", type=int, default=30, metavar="REVS",
+                        help="start from the wake marched this many revolutions in time (default 30; 0: the helix)")
     parser.add_argument("--smoke", action="store_true", help="one case (UH-60A, mu 0.2, 15 deg, 1 free turn)")
     parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[1] / "reports")
     args = parser.parse_args(argv)

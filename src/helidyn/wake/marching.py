@@ -31,11 +31,55 @@ circulation, and so every trailed strength and core, is the `WakeSystem`'s, a
 function of the azimuth of release: the march answers whether the geometry settles
 with the loads held (the circulation loop is `helidyn.solve_wake`'s).
 
+The stencil is the relaxation's: V̄ is the mean of V at the four corners (n, k),
+(n, k − 1), (n + 1, k), (n + 1, k − 1) of the cell, so a periodic wake the march
+settles on is a solution of the relaxation's periodic equations, not of a
+neighbouring discretisation. Heun's stencil along the particle path alone, ½(V_{n,k−1}
++ V_{n+1,k}), differs from it by O(Δ²) terms that on the 15° grid move a node by
+1.5e-3 R a step (UH-60A, μ = 0.3): its periodic wake lies 0.13 R from the relaxation's
+two turns downstream. Each step's corrector is repeated until the nodes change by
+less than `corrector_tolerance` (4–7 passes at 1e-6 R); a single pass leaves a
+periodic state 1.8e-2 R from the relaxation's.
+
 Measures, at the end of each revolution: the change of blade 1's wake over the
 revolution, RMS over the free nodes of r_{rev}(ψ_j, ζ_k) − r_{rev−1}(ψ_j, ζ_k), over
 R (a periodic wake: 0), and the spread between the blades, each blade's nodes
 against blade 1's when it passed the same azimuth in the revolution (a wake periodic
 with the blade passage: 0).
+
+Measured (2 cores; `helidyn.wake.physical_core_wake_options`: the physical core,
+vortex merging, the root vortex on half a chord, each trailer's far wake; 2 free and
+2 far turns), from the rigid helix:
+
+* The trim's circulation held, 20–24 revolutions: the wake settles (change per
+  revolution still falling at the end) on the UH-60A at μ = 0.2 (2.7e-4) and 0.3
+  (5e-12) on the 10° grid and at 0.186 (7e-6) on the 15°, on the Bo105 at 0.2 on the
+  10° grid (5e-11); it does not at the UH-60A's 0.05 (0.2–0.3 a revolution), 0.1
+  (0.06–0.08) and 0.15 (0.04–0.05) on the 10° grid, 0.1 (0.06) and 0.125 (0.03) on
+  the 15°, and the Bo105's 0.05 on the 10° (0.1–0.2). There the blades' wakes also
+  differ from one another by as much (the spread): the wake of the blade–vortex
+  passages is aperiodic in time, not a periodic wake the relaxation fails to find.
+  Where it settles and the relaxation stalls (UH-60A 10° μ = 0.2: RMS 6e-3 after 300
+  iterations) the march takes 10 s.
+* The circulation renewed after each revolution (`helidyn.solve_wake`'s
+  `march_revolutions`): the Bo105 at μ = 0.2 on the 10° grid settles to 1.6e-11 in 40
+  revolutions (11 s) with the circulation change per revolution falling to 4e-12, and
+  Newton's method on the periodic equations converges from it in two steps
+  (|F|∞ 6.6e-5 → 9e-7 → 2e-10); the pseudo-transient continuation from the same start
+  stalls at 1.2e-3, and from the helix at 5e-2: the wake the flow settles to is not an
+  attractor of the continuation's pseudo-time. The UH-60A at μ = 0.1 on the 15° grid
+  stays aperiodic (0.07 a revolution, circulation change 0.02) although the periodic
+  equations have a solution there (the continuation converges): a periodic wake the
+  flow does not settle to.
+* After 30 revolutions (the convergence table of `studies/wake_convergence.py`; the
+  march's last change per revolution): the UH-60A settles at μ = 0.3 and 0.35 on both
+  grids (4e-10 to 8e-9), 0.2 on the 10° grid (5e-8) and 0.15 on the 15° (3e-4), not
+  at 0.2 on the 15° (0.015), 0.15 on the 10° (0.03), 0.1 (0.04–0.07) and 0.05
+  (0.2–0.27); the Bo105 at μ ≥ 0.2 on the 10° grid (1e-8 to 2e-11), 0.3–0.35 on the
+  15° (2e-11, 3e-10) and nearly at 0.15 (3e-4, 1.7e-3), not at 0.05 (0.2–0.25) and
+  0.1 (7e-3, 3e-2). Where it does not settle the marched wake is still the better
+  start: from it the continuation converges the UH-60A and the Bo105 at 0.05 on the
+  10° grid, which it does not from the helix.
 """
 
 from __future__ import annotations
@@ -50,7 +94,12 @@ from .biot_savart import grouped_velocity
 from .merging import blade_pair_cores
 from .relaxation import WakeSystem
 
-__all__ = ["MarchResult", "march_wake"]
+__all__ = ["MarchResult", "SETTLED_PERIODICITY", "march_wake"]
+
+#: Change per revolution (RMS over R) below which a marched wake has settled: the
+#: settling wakes measured fall through it within 20 revolutions on their way to
+#: 1e-4–1e-11, the aperiodic ones stay at 2e-2 to 3e-1 (module notes).
+SETTLED_PERIODICITY = 1e-3
 
 
 @dataclass(frozen=True)

@@ -75,7 +75,7 @@ def forward_flight_wake_options(model, *, fine: bool = False, core: float | None
 def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int = 2, far_turns: int = 2,
                                continuation_core: float | None = None, far_wake_velocity: str = "trailer",
                                coarse_dpsi_deg: float | None = None, root_core: float | None = 0.5,
-                               march_revolutions: int = 0) -> dict:
+                               march_revolutions: int = 30) -> dict:
     """Forward-flight free-wake settings with the physical core and vortex merging.
 
     The free vortices keep `solve_wake`'s physical core (Vatistas n = 2, 0.1 chord,
@@ -188,8 +188,9 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
         r_c0 of the root vortex [chords] (`solve_wake`'s `root_core_radius`), default
         0.5; None: the tip vortex's physical core.
     march_revolutions : int
-        Start from the wake marched this many revolutions in time, the circulation
-        renewed each revolution (`solve_wake`'s `march_revolutions`); 0: from the helix.
+        Start from the wake marched this many revolutions in time from the helix, the
+        circulation renewed each revolution (`solve_wake`'s `march_revolutions`,
+        `helidyn.wake.marching`), default 30; 0: the relaxation from the helix.
 
     Returns
     -------

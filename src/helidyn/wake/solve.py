@@ -62,7 +62,7 @@ from ..physics.inflow import momentum_inflow
 from .circulation import blade_kinematics, bound_circulation, element_loads
 from .continuation import continue_in_core
 from .geometry import KINEMATIC_VISCOSITY, core_radius, make_grid
-from .marching import march_wake
+from .marching import SETTLED_PERIODICITY, march_wake
 from .periodic import PeriodicWake, WakeNewtonError
 from .problem import WakeProblem
 from .relaxation import WakeConvergenceError, check_far_wake_velocity, relax_wake, rigid_helix
@@ -471,7 +471,8 @@ def solve_wake(
             if newton and change < newton_start:
                 periodic = PeriodicWake(problem, geometry, gamma_el, lam_mean, last_peak[0])
                 try:
-                    _periodic_solve(periodic, newton_tolerance, newton_method, newton_steps, bool(march_revolutions))
+                    _periodic_solve(periodic, newton_tolerance, newton_method, newton_steps,
+                                    march_periodicity is not None and march_periodicity[-1] < SETTLED_PERIODICITY)
                     if core_continuation is not None:
                         periodic, _ = continue_in_core(periodic, rc0, progress=None if bar is None else (
                             lambda step: bar.set_postfix(core=f"{step.core_radius:.3g} m", newton=step.newton_steps)))
@@ -708,12 +709,12 @@ def _with_peaks_of(periodic: PeriodicWake, peak, tolerance: float) -> PeriodicWa
     return periodic
 
 
-def _periodic_solve(periodic: PeriodicWake, tolerance: float, method: str, steps, marched: bool) -> None:
-    """`PeriodicWake.solve` by `method`; from a marched wake Newton's method first (the
-    marched wake is near the periodic wake where the march settles, and the
-    pseudo-time dynamics of the continuation need not have that wake as an attractor:
+def _periodic_solve(periodic: PeriodicWake, tolerance: float, method: str, steps, settled: bool) -> None:
+    """`PeriodicWake.solve` by `method`; from a march that `settled` Newton's method
+    first (the marched wake is then near the periodic wake, and the pseudo-time
+    dynamics of the continuation need not have that wake as an attractor:
     `helidyn.wake.marching`), `method` if Newton fails."""
-    if marched and method != "newton":
+    if settled and method != "newton":
         try:
             periodic.solve(tolerance=tolerance, method="newton")
             return
