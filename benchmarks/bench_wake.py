@@ -8,7 +8,10 @@
   doing only the roots and divisions of one interaction, for the issue's count
   (3 roots, 2 divides) and for this kernel's (2 roots, 1 divide);
 - the UH-60A hover wake, Δψ = 10°, 4 turns, with the circulation loop (after a
-  first call that compiles the kernels).
+  first call that compiles the kernels);
+- the UH-60A wake at μ = 0.3 with the physical core (`physical_core_wake_options`,
+  10° grid, 2 free + 2 far turns), started from the wake marched 30 revolutions in
+  time (the default) and from the helix, and the march alone per revolution.
 
     python benchmarks/bench_wake.py [--quick]
 """
@@ -23,7 +26,9 @@ import numpy as np
 from numba import njit, prange
 
 from helidyn import FlightCondition, Model, load_aircraft, trim
-from helidyn.wake import biot_savart, biot_savart_numpy, solve_wake
+from helidyn.wake import (PeriodicWake, biot_savart, biot_savart_numpy, march_wake, physical_core_wake_options,
+                          solve_wake)
+from helidyn.wake.circulation import blade_kinematics
 from timing import best_of
 
 
@@ -93,6 +98,23 @@ def hover_wake(dpsi_deg: float = 10.0, turns: int = 4):
     return sol, time.perf_counter() - t0
 
 
+def forward_wake(dpsi_deg: float, mu: float = 0.3):
+    """Seconds of the physical-core wake at `mu` marched first and from the helix, and
+    of one revolution of the march on the converged wake's system."""
+    model = Model(load_aircraft("uh60a"))
+    tr = trim(model, FlightCondition(speed=mu * model.omega * model.rotor.radius))
+    times = {}
+    for march in (30, 0):
+        options = physical_core_wake_options(model, dpsi_deg=dpsi_deg, march_revolutions=march)
+        t0 = time.perf_counter()
+        sol = solve_wake(model, tr, progress=False, **options)
+        times[march] = time.perf_counter() - t0
+    wake = PeriodicWake.of_solution(model, sol, blade_kinematics(model, tr, sol.psi))
+    system, _ = wake.problem.system(wake.circulation, wake.near_wake_inflow, previous_peak=wake.peak)
+    per_revolution = best_of(lambda: march_wake(system, wake.geometry, revolutions=2), 2)[0] / 2.0
+    return times, per_revolution
+
+
 def main(argv=None) -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--quick", action="store_true", help="kernel throughput and a 15°, 3-turn wake only")
@@ -112,6 +134,10 @@ def main(argv=None) -> None:
     print(f"UH-60A hover wake, {dpsi:g} deg, {turns} turns: {dt:.1f} s "
           f"({sol.wake_iterations} wake iterations, {sol.circulation_history.size} circulation passes, "
           f"C_T {sol.thrust_coefficient:.5f}, kappa {sol.induced_power_factor:.3f})")
+    dpsi = 15.0 if args.quick else 10.0
+    times, per_revolution = forward_wake(dpsi)
+    print(f"UH-60A wake at mu 0.3, physical core, {dpsi:g} deg, 2+2 turns: {times[30]:.1f} s from the wake marched "
+          f"30 revolutions, {times[0]:.1f} s from the helix; the march {per_revolution:.2f} s per revolution")
 
 
 if __name__ == "__main__":

@@ -171,7 +171,8 @@ def _sequencing_text(row: dict) -> str:
     else:
         start = "start: rigid helix"
     if row.get("march_revolutions"):
-        return start + f", marched {row['march_revolutions']} revolutions in time, then up to 300 relaxation iterations."
+        return start + (f", marched {row['march_revolutions']} revolutions in time, then up to 300 relaxation "
+                        "iterations.")
     return start + ", 300 relaxation iterations."
 
 
@@ -193,7 +194,8 @@ def table_lines(rows: list[dict]) -> list[str]:
         grid = f"{row['dpsi_deg']:g}deg {row['free_turns']}+{row['far_turns']}"
         out.append(f"{row['aircraft']:<8} {row['mu']:4.2f}  {grid:<11} {'on' if row['merging'] else 'off':<5} "
                    f"{_start(row):>5} {row.get('relaxation_iterations', '-'):>5} {f(row, 'relaxation_rms', '8.1e')} "
-                   f"{f(row, 'rms', '8.1e')} {f(row, 'circulation_change', '8.1e')} {f(row, 'march_periodicity', '7.0e')} "
+                   f"{f(row, 'rms', '8.1e')} {f(row, 'circulation_change', '8.1e')} "
+                   f"{f(row, 'march_periodicity', '7.0e')} "
                    f"{f(row, 'time_s', '5.0f')}s "
                    f"{f(row, 'lambda0', '7.4f')} {f(row, 'lambda0_pp', '7.4f')} {f(row, 'kx', '5.2f')} "
                    f"{f(row, 'kx_drees', '5.2f')} {f(row, 'ct', '7.5f')}")

@@ -84,9 +84,11 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
     core, the root vortex a half-chord initial core of its own (`root_core`), and the
     blade elements see the free vortices through a one-chord
     vortex–blade interaction core; the roll-up's peak elements are held at the trim's
-    (`peak_hysteresis=1`); 300 relaxation iterations in the first pass, then
-    pseudo-transient continuation on the periodic wake equations to |F|∞ < 1e-9
-    (`newton_method="continuation"`, at most 200 steps).
+    (`peak_hysteresis=1`); the wake is marched 30 revolutions in time from the helix,
+    the circulation renewed each revolution (`helidyn.wake.marching`), relaxed (at most
+    300 iterations) and the periodic wake equations solved to |F|∞ < 1e-9: by
+    Newton's method where the march settled, else (or where Newton fails) by
+    pseudo-transient continuation (`newton_method="continuation"`, at most 200 steps).
 
     The root vortex stands for the inboard trailed vorticity, rolled up from half the
     span (a diffuse vortex, like the near-wake sheet it continues), not for a
@@ -98,6 +100,19 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
     (`helidyn.wake.continuation`); those folds are the holes below.
 
     `studies/wake_convergence.py` measures where it converges (2 cores):
+
+    * With the march (the default), two free and two far-wake turns, μ = 0.05, 0.1,
+      0.15, 0.2, 0.3 and 0.35: on the 15° grid both aircraft at all six (UH-60A 3–85 s,
+      Bo105 5–12 s); on the 10° grid the Bo105 at all six (13–187 s) and the UH-60A at
+      0.05 (90 s), 0.2, 0.3 and 0.35 (8–21 s), failing at 0.1 and 0.15 (|F|∞
+      0.14–0.25), where the march does not settle (0.03–0.04 a revolution). From the
+      helix (``march_revolutions=0``, below) the 10° grid lost the UH-60A's 0.05 and
+      the Bo105's 0.05 and 0.2. Where both converge the mean inflow agrees to the four
+      digits printed, but for the Bo105 at 0.05 on the 15° grid (λ0 0.0428 against
+      0.0425: another periodic wake of the blade–vortex passages). On the 5° grid the
+      Bo105 at 0.3 and 0.35 (75 s each on one core).
+
+    From the helix (``march_revolutions=0``):
 
     * With the root vortex's half-chord core (the default), 15° grid, two free and two
       far-wake turns: the UH-60A at 16 of the 17 advance ratios from 0.05 to 0.35
