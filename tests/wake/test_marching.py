@@ -81,24 +81,28 @@ def test_periodic_wake_marched_stays_put(periodic):
 
 
 def test_helix_marched_settles_on_the_periodic_wake(periodic):
-    """From the rigid helix, the circulation held, the marched wake's change per
-    revolution falls below 1e-8 R within 12 revolutions and the wake it settles on is
-    the relaxation's periodic wake: within 1e-6 R of it, and one predictor–corrector
-    pass moves it by less than 1e-6 R (`sweep`): the march's five-point stencil is the
-    relaxation's."""
+    """From the rigid helix, the circulation held, the march stops at the first
+    revolution that changes the wake by less than 1e-9 R (`settle_tolerance`), before
+    16, and the wake it settled on is the relaxation's periodic wake: within 1e-6 R of
+    it, and one predictor–corrector pass moves it by less than 1e-6 R (`sweep`): the
+    march's five-point stencil is the relaxation's."""
     wake, system = periodic
-    marched = march_wake(system, rigid_helix(system, 8.0), revolutions=12)
-    assert marched.periodicity[0] > 1e-2 and marched.periodicity[-1] < 1e-8
+    marched = march_wake(system, rigid_helix(system, 8.0), revolutions=16, settle_tolerance=1e-9)
+    n = marched.periodicity.size
+    assert n < 16 and marched.steps == n * system.grid.n_psi
+    assert marched.periodicity[0] > 1e-2 and marched.periodicity[-1] < 1e-9 <= marched.periodicity[-2]
     assert _rms(marched.geometry, wake.geometry, system) < 1e-6
     assert _rms(sweep(system, marched.geometry), marched.geometry, system) < 1e-6
 
 
 def test_solve_wake_from_a_march_ends_on_the_same_wake(uh60a_model, case):
-    """`solve_wake(..., march_revolutions=8)`, the circulation renewed each revolution,
-    ends on the wake solved from the helix (nodes to 1e-7 R, λ0 and C_T to 1e-8) and
-    records the march's eight changes per revolution, falling."""
+    """`solve_wake(..., march_revolutions=8)`, the circulation renewed each revolution
+    (all eight: `march_tolerance` below reach), ends on the wake solved from the helix
+    (nodes to 1e-7 R, λ0 and C_T to 1e-8) and records the march's eight changes per
+    revolution, falling."""
     tr, options, sol = case
-    marched = solve_wake(uh60a_model, tr, progress=False, **(options | {"march_revolutions": 8}))
+    marched = solve_wake(uh60a_model, tr, progress=False,
+                         **(options | {"march_revolutions": 8, "march_tolerance": 1e-14}))
     assert np.max(np.abs(marched.tip_vortex - sol.tip_vortex)) / sol.radius < 1e-7
     assert marched.inflow_harmonics[0] == pytest.approx(sol.inflow_harmonics[0], abs=1e-8)
     assert marched.thrust_coefficient == pytest.approx(sol.thrust_coefficient, abs=1e-8)
@@ -114,6 +118,8 @@ def test_march_arguments_are_named(periodic, uh60a_model, case):
         march_wake(system, wake.geometry, max_correctors=0)
     with pytest.raises(ValueError, match="corrector_tolerance"):
         march_wake(system, wake.geometry, corrector_tolerance=0.0)
+    with pytest.raises(ValueError, match="settle_tolerance"):
+        march_wake(system, wake.geometry, settle_tolerance=-1.0)
     with pytest.raises(ValueError, match="geometry must have shape"):
         march_wake(system, wake.geometry[:, :, :-1])
     bad = wake.geometry.copy()
@@ -125,6 +131,8 @@ def test_march_arguments_are_named(periodic, uh60a_model, case):
     tr, options, _ = case
     with pytest.raises(ValueError, match="march_revolutions"):
         solve_wake(uh60a_model, tr, progress=False, **(options | {"march_revolutions": -1}))
+    with pytest.raises(ValueError, match="march_tolerance"):
+        solve_wake(uh60a_model, tr, progress=False, **(options | {"march_revolutions": 2, "march_tolerance": 0.0}))
     with pytest.raises(TypeError, match="march_revolutions"):
         physical_core_wake_options(uh60a_model, march_revolutions=1.5)
 

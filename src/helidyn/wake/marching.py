@@ -113,10 +113,10 @@ class MarchResult:
         periodic wake's unknowns, as a start for `helidyn.wake.PeriodicWake`.
     blades : ndarray, shape (Nb, n_tr, n_ζ, 3)
         Every blade's nodes at the last instant [m].
-    periodicity : ndarray, shape (revolutions,)
-        RMS change of blade 1's free nodes over each revolution, over R (the first
-        against the start).
-    blade_spread : ndarray, shape (revolutions,)
+    periodicity : ndarray, shape (n_rev,)
+        RMS change of blade 1's free nodes over each revolution marched, over R (the
+        first against the start).
+    blade_spread : ndarray, shape (n_rev,)
         RMS difference, over R, between each blade's free nodes at the end of each
         revolution and blade 1's at the same azimuth in that revolution.
     steps : int
@@ -139,8 +139,9 @@ class MarchResult:
     elapsed: float
 
 
-def march_wake(system: WakeSystem, geometry, *, revolutions: int = 10, update=None,
-               corrector_tolerance: float = 1e-6, max_correctors: int = 10, progress: bool = False) -> MarchResult:
+def march_wake(system: WakeSystem, geometry, *, revolutions: int = 10, settle_tolerance: float | None = None,
+               update=None, corrector_tolerance: float = 1e-6, max_correctors: int = 10,
+               progress: bool = False) -> MarchResult:
     """March the free wake of `system` in time from a periodic geometry (module notes).
 
     Parameters
@@ -152,7 +153,11 @@ def march_wake(system: WakeSystem, geometry, *, revolutions: int = 10, update=No
         Blade 1's nodes at each azimuth [m] (a rigid helix, a relaxed wake): at the
         start blade b's nodes are those of azimuth (b − 1) n_ψ/Nb.
     revolutions : int
-        Rotor revolutions to march (n_ψ steps each).
+        Rotor revolutions to march (n_ψ steps each), at most.
+    settle_tolerance : float, optional
+        Stop after the first revolution that changes the wake by less than this (RMS
+        over the free nodes, over R: the wake has settled); None: march all
+        `revolutions`.
     update : callable, optional
         ``update(geometry) -> WakeSystem``, called at the end of each revolution but
         the last with blade 1's nodes of that revolution (n_ψ, n_tr, n_ζ, 3): the
@@ -182,6 +187,8 @@ def march_wake(system: WakeSystem, geometry, *, revolutions: int = 10, update=No
     count("revolutions", revolutions, 1, type_error=ValueError)
     count("max_correctors", max_correctors, 1, type_error=ValueError)
     positive("corrector_tolerance", corrector_tolerance)
+    if settle_tolerance is not None:
+        positive("settle_tolerance", settle_tolerance)
     grid = system.grid
     start = np.array(geometry, dtype=float)
     shape = (grid.n_psi, system.n_trailers, grid.n_zeta, 3)
@@ -219,10 +226,12 @@ def march_wake(system: WakeSystem, geometry, *, revolutions: int = 10, update=No
             if bar is not None:
                 bar.update(1)
                 bar.set_postfix(periodicity=f"{periodicity[-1]:.2e}")
+            if settle_tolerance is not None and periodicity[-1] < settle_tolerance:
+                break
     finally:
         if bar is not None:
             bar.close()
-    steps = int(revolutions) * grid.n_psi
+    steps = len(periodicity) * grid.n_psi
     return MarchResult(geometry=previous, blades=blades, periodicity=np.array(periodicity),
                        blade_spread=np.array(spread), steps=steps, corrector_passes=corrector_passes / steps,
                        system=system, elapsed=time.perf_counter() - t0)

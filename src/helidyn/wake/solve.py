@@ -146,6 +146,7 @@ def solve_wake(
     core_continuation: float | None = None,
     coarse_dpsi: float | None = None,
     march_revolutions: int = 0,
+    march_tolerance: float = 1e-4,
     progress: bool = True,
 ) -> WakeSolution:
     """Free-vortex wake of a trimmed rotor and the inflow it induces.
@@ -317,12 +318,17 @@ def solve_wake(
         15°: 155 s in all) and loses others; at the Bo105's μ = 0.05 it reaches another
         periodic wake than the core continuation's (the module notes).
     march_revolutions : int
-        Start the first circulation pass from the wake marched this many rotor
-        revolutions in time (`helidyn.wake.marching`) from the rigid helix (or the warm
-        start), that pass's circulation held; 0 (default): from the helix. Where the
-        marched wake settles it is the periodic wake the flow reaches, and it starts
-        the relaxation and the periodic solve there (measurements in the module notes
-        of `helidyn.wake.marching`).
+        Start the first circulation pass from the wake marched in time
+        (`helidyn.wake.marching`) from the rigid helix (or the warm start), at most this
+        many rotor revolutions, the bound circulation renewed after each with that
+        revolution's inflow (under-relaxed by `circulation_relaxation`; held without
+        the circulation loop); 0 (default): from the helix. Where the marched wake
+        settles it is the periodic wake the flow reaches; the relaxation and the
+        periodic solve start from it, Newton's method first (measurements in the
+        module notes of `helidyn.wake.marching`).
+    march_tolerance : float
+        The march stops once a revolution changes the wake by less than this, RMS over
+        the free nodes, over R.
     progress : bool
         Show progress bars (tqdm).
 
@@ -356,11 +362,12 @@ def solve_wake(
     check_far_wake_velocity(far_wake_velocity)
     if newton_method not in ("newton", "continuation"):
         raise ValueError(f"newton_method must be 'newton' or 'continuation'; got {newton_method!r}")
-    from .._checks import count
+    from .._checks import count, positive
 
     if newton_steps is not None:
         count("newton_steps", newton_steps, 1)
     count("march_revolutions", march_revolutions, 0)
+    positive("march_tolerance", march_tolerance)
     continuation = bool(newton) and newton_method == "continuation"
     t0 = time.perf_counter()
     sequenced = coarse_dpsi is not None and warm_start is None
@@ -414,7 +421,7 @@ def solve_wake(
     march_periodicity = None
     if march_revolutions:
         geometry, system, gamma_el, march_periodicity = _marched(
-            problem, build, system, geometry, gamma_el, march_revolutions,
+            problem, build, system, geometry, gamma_el, march_revolutions, march_tolerance,
             circulation_relaxation if circulation_loop else 0.0, progress)
     history: list[float] = []
     changes: list[float] = []
@@ -432,6 +439,7 @@ def solve_wake(
                    newton_method=newton_method, newton_steps=newton_steps,
                    core_continuation=None if core_continuation is None else float(core_continuation),
                    coarse_dpsi=float(coarse_dpsi) if sequenced else None, march_revolutions=int(march_revolutions),
+                   march_tolerance=float(march_tolerance),
                    rates=None if rates is None else tuple(float(r) for r in rates))
     bar = None
     if progress:
@@ -723,9 +731,10 @@ def _periodic_solve(periodic: PeriodicWake, tolerance: float, method: str, steps
     periodic.solve(tolerance=tolerance, method=method, max_steps=steps)
 
 
-def _marched(problem: WakeProblem, build, system, geometry, gamma_el, revolutions: int, circulation_relaxation: float,
-             progress: bool):
-    """The wake marched `revolutions` in time from `geometry` (`march_wake`), the bound
+def _marched(problem: WakeProblem, build, system, geometry, gamma_el, revolutions: int, tolerance: float,
+             circulation_relaxation: float, progress: bool):
+    """The wake marched at most `revolutions` in time from `geometry` (`march_wake`,
+    until a revolution changes it by less than `tolerance`), the bound
     circulation renewed after each revolution with that revolution's inflow
     (under-relaxed by `circulation_relaxation`; 0: held); (geometry, system, Γ, the
     march's periodicity)."""
@@ -738,7 +747,7 @@ def _marched(problem: WakeProblem, build, system, geometry, gamma_el, revolution
         return state["system"]
 
     state["system"] = system
-    marched = march_wake(system, geometry, revolutions=revolutions, progress=progress,
+    marched = march_wake(system, geometry, revolutions=revolutions, settle_tolerance=tolerance, progress=progress,
                          update=update if circulation_relaxation > 0.0 else None)
     return marched.geometry, marched.system, state["gamma"], marched.periodicity
 
