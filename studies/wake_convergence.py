@@ -54,7 +54,7 @@ from helidyn.wake import PeriodicWake, WakeConvergenceError, physical_core_wake_
 from helidyn.wake.circulation import blade_kinematics
 
 COLUMNS = ("aircraft", "mu", "dpsi_deg", "free_turns", "far_turns", "merging", "far_wake", "coarse_dpsi_deg",
-           "continuation_chords", "root_core_chords", "march_revolutions", "march_periodicity",
+           "continuation_chords", "root_core_chords", "march_revolutions", "march_done", "march_periodicity",
            "relaxation_iterations",
            "relaxation_rms", "rms", "circulation_change", "time_s", "lambda0", "lambda0_pp",
            "kx", "kx_drees", "ct", "failure")
@@ -136,9 +136,11 @@ def run_case(model, trim_result, mu, grid, merging: bool, continuation: float | 
 
 
 def _march_record(row: dict, periodicity) -> None:
-    """The march's change per revolution into the row (its last in the CSV column)."""
+    """The march's change per revolution into the row (the revolutions marched and the
+    last change in the CSV columns)."""
     record = np.zeros(0) if periodicity is None else np.asarray(periodicity, dtype=float)
     row["march"] = record
+    row["march_done"] = int(record.size)
     row["march_periodicity"] = float(record[-1]) if record.size else math.nan
 
 
@@ -267,9 +269,11 @@ def _draw_marches(ax, rows: list[dict]) -> None:
         label = f"{row['aircraft']} mu {row['mu']:.2f}, {row['dpsi_deg']:g} deg"
         ax.semilogy(np.arange(1, row["march"].size + 1), row["march"], "-" if not row.get("failure") else ":",
                     lw=0.8, label=label)
+    lowest = min(float(np.min(row["march"])) for row in rows)
+    ax.set_ylim(bottom=min(1e-6, lowest / 100.0))  # room below the settled marches for the legend
     ax.set(xlabel="revolution marched in time", ylabel="change per revolution, RMS(dr)/R",
            title="Wake marched in time at the start (dotted: the solve did not converge)")
-    ax.legend(fontsize=7, ncols=2)
+    ax.legend(fontsize=7, ncols=3, loc="lower right")
     ax.grid(alpha=0.3)
 
 
