@@ -104,7 +104,7 @@ def forward_wake(dpsi_deg: float, mu: float = 0.3):
     model = Model(load_aircraft("uh60a"))
     tr = trim(model, FlightCondition(speed=mu * model.omega * model.rotor.radius))
     times = {}
-    for march in (60, 0):
+    for march in (30, 0):
         options = physical_core_wake_options(model, dpsi_deg=dpsi_deg, march_revolutions=march)
         t0 = time.perf_counter()
         sol = solve_wake(model, tr, progress=False, **options)
@@ -136,7 +136,7 @@ def main(argv=None) -> None:
           f"C_T {sol.thrust_coefficient:.5f}, kappa {sol.induced_power_factor:.3f})")
     dpsi = 15.0 if args.quick else 10.0
     times, per_revolution = forward_wake(dpsi)
-    print(f"UH-60A wake at mu 0.3, physical core, {dpsi:g} deg, 2+2 turns: {times[60]:.1f} s from the marched wake, "
+    print(f"UH-60A wake at mu 0.3, physical core, {dpsi:g} deg, 2+2 turns: {times[30]:.1f} s from the marched wake, "
           f"{times[0]:.1f} s from the helix; the march {per_revolution:.2f} s per revolution")
 
 

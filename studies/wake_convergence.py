@@ -3,7 +3,7 @@
 For each aircraft, advance ratio and wake grid, trims the aircraft in level flight
 (Pitt–Peters) and solves its free wake with the physical core, the circulation loop
 on and vortex merging (`helidyn.wake.physical_core_wake_options`): the wake marched
-in time from the helix until it settles or for 60 revolutions, the circulation renewed
+in time from the helix until it settles or for 30 revolutions, the circulation renewed
 each revolution, up to 300 relaxation iterations, then the periodic wake equations solved (Newton where the
 march settled, else pseudo-transient continuation). Each
 row gives the relaxation's iterations and its last RMS(Δr)/R, the residual of the converged wake checked afresh (RMS(Δr)/R of one
@@ -23,7 +23,7 @@ trailer's far wake convected with the tip vortex's end velocity instead of its o
 ``--coarse 15``: grids finer than 15° start from the wake solved on the 15° grid
 (`helidyn.wake.sequencing`). ``--root-core 0.1``: the root vortex on the tip
 vortex's 0.1-chord core instead of its own half chord (the default). ``--march 0``:
-start from the helix instead of the wake marched in time (at most 60 revolutions,
+start from the helix instead of the wake marched in time (at most 30 revolutions,
 `helidyn.wake.marching`); the march's change per revolution is drawn: where it falls
 the flow settles to a periodic wake.
 
@@ -97,7 +97,7 @@ def drees_kx(mu: float, lam: float) -> float:
 
 def run_case(model, trim_result, mu, grid, merging: bool, continuation: float | None = None,
              far_wake: str = "trailer", coarse: float | None = None, root_core: float = 0.5,
-             march: int = 60) -> dict:
+             march: int = 30) -> dict:
     """One row of the table (see the module notes); `continuation` the start core
     [chords] of a core continuation, or None; `far_wake` the far-wake closure,
     `coarse` the Δψ [deg] of grid sequencing, `root_core` the root vortex's r_c0
@@ -299,8 +299,8 @@ def main(argv=None) -> int:
                         help="start finer grids from the wake solved on this grid [deg] (default: from the helix)")
     parser.add_argument("--root-core", type=float, default=0.5, metavar="CHORDS",
                         help="initial core of the root vortex [chords] (default 0.5)")
-    parser.add_argument("--march", type=int, default=60, metavar="REVS",
-                        help="start from the wake marched in time, at most this many revolutions (default 60; "
+    parser.add_argument("--march", type=int, default=30, metavar="REVS",
+                        help="start from the wake marched in time, at most this many revolutions (default 30; "
                              "0: the helix)")
     parser.add_argument("--smoke", action="store_true", help="one case (UH-60A, mu 0.2, 15 deg, 1 free turn)")
     parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[1] / "reports")

@@ -41,6 +41,10 @@ two turns downstream. Each step's corrector is repeated until the nodes change b
 less than `corrector_tolerance` (4–7 passes at 1e-6 R); a single pass leaves a
 periodic state 1.8e-2 R from the relaxation's.
 
+Each blade's wake is its own: the march does not assume that the blades' wakes are
+copies of one another shifted in azimuth, so a wake that breaks the blade symmetry
+shows in their spread.
+
 Measures, at the end of each revolution: the change of blade 1's wake over the
 revolution, RMS over the free nodes of r_{rev}(ψ_j, ζ_k) − r_{rev−1}(ψ_j, ζ_k), over
 R (a periodic wake: 0), and the spread between the blades, each blade's nodes
@@ -96,9 +100,10 @@ from .relaxation import WakeSystem
 
 __all__ = ["MarchResult", "SETTLED_PERIODICITY", "march_wake"]
 
-#: Change per revolution (RMS over R) below which a marched wake has settled: the
-#: settling wakes measured fall through it within 20 revolutions on their way to
-#: 1e-4–1e-11, the aperiodic ones stay at 2e-2 to 3e-1 (module notes).
+#: Change per revolution (RMS over R) below which a marched wake has settled enough for
+#: Newton's method: the settling wakes measured fall through it within 10–45
+#: revolutions (UH-60A, 10° grid: μ = 0.3 in 10, 0.15 in about 45) on their way to
+#: 1e-4 and below, the aperiodic ones stay at 2e-2 to 3e-1 (module notes).
 SETTLED_PERIODICITY = 1e-3
 
 

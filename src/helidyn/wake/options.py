@@ -75,7 +75,7 @@ def forward_flight_wake_options(model, *, fine: bool = False, core: float | None
 def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int = 2, far_turns: int = 2,
                                continuation_core: float | None = None, far_wake_velocity: str = "trailer",
                                coarse_dpsi_deg: float | None = None, root_core: float | None = 0.5,
-                               march_revolutions: int = 60) -> dict:
+                               march_revolutions: int = 30) -> dict:
     """Forward-flight free-wake settings with the physical core and vortex merging.
 
     The free vortices keep `solve_wake`'s physical core (Vatistas n = 2, 0.1 chord,
@@ -85,7 +85,7 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
     blade elements see the free vortices through a one-chord
     vortex–blade interaction core; the roll-up's peak elements are held at the trim's
     (`peak_hysteresis=1`); the wake is marched in time from the helix until it
-    settles (1e-4 R a revolution) or for 60 revolutions, the circulation renewed each
+    settles (1e-4 R a revolution) or for 30 revolutions, the circulation renewed each
     revolution (`helidyn.wake.marching`), relaxed (at most
     300 iterations) and the periodic wake equations solved to |F|∞ < 1e-9: by
     Newton's method where the march settled, else (or where Newton fails) by
@@ -207,7 +207,7 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
         Start from the wake marched in time from the helix, the circulation renewed
         each revolution, until a revolution changes it by less than 1e-4 R or for at
         most this many revolutions (`solve_wake`'s `march_revolutions`,
-        `helidyn.wake.marching`), default 60; 0: the relaxation from the helix.
+        `helidyn.wake.marching`), default 30; 0: the relaxation from the helix.
 
     Returns
     -------
