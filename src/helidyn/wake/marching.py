@@ -38,8 +38,9 @@ neighbouring discretisation. Heun's stencil along the particle path alone, ½(V_
 + V_{n+1,k}), differs from it by O(Δ²) terms that on the 15° grid move a node by
 1.5e-3 R a step (UH-60A, μ = 0.3): its periodic wake lies 0.13 R from the relaxation's
 two turns downstream. Each step's corrector is repeated until the nodes change by
-less than `corrector_tolerance` (4–7 passes at 1e-6 R); a single pass leaves a
-periodic state 1.8e-2 R from the relaxation's.
+less than `corrector_tolerance` (4–7 passes at 1e-6 R); with a single pass the
+relaxation's periodic wake drifts by 1.8e-2 R in four revolutions (UH-60A, μ = 0.3,
+15° grid), with the corrector converged it stays within 1e-6 R.
 
 Each blade's wake is its own: the march does not assume that the blades' wakes are
 copies of one another shifted in azimuth, so a wake that breaks the blade symmetry
@@ -75,15 +76,17 @@ vortex merging, the root vortex on half a chord, each trailer's far wake; 2 free
   stays aperiodic (0.07 a revolution, circulation change 0.02) although the periodic
   equations have a solution there (the continuation converges): a periodic wake the
   flow does not settle to.
-* After 30 revolutions (the convergence table of `studies/wake_convergence.py`; the
-  march's last change per revolution): the UH-60A settles at μ = 0.3 and 0.35 on both
-  grids (4e-10 to 8e-9), 0.2 on the 10° grid (5e-8) and 0.15 on the 15° (3e-4), not
-  at 0.2 on the 15° (0.015), 0.15 on the 10° (0.03), 0.1 (0.04–0.07) and 0.05
-  (0.2–0.27); the Bo105 at μ ≥ 0.2 on the 10° grid (1e-8 to 2e-11), 0.3–0.35 on the
-  15° (2e-11, 3e-10) and nearly at 0.15 (3e-4, 1.7e-3), not at 0.05 (0.2–0.25) and
-  0.1 (7e-3, 3e-2). Where it does not settle the marched wake is still the better
-  start: from it the continuation converges the UH-60A and the Bo105 at 0.05 on the
-  10° grid, which it does not from the helix.
+* `helidyn.solve_wake`'s march as `helidyn.wake.physical_core_wake_options` sets it
+  (the circulation renewed, at most 30 revolutions, stopping below 1e-4 R a
+  revolution; the convergence table of `studies/wake_convergence.py`): the UH-60A
+  settles within 9–15 revolutions at μ = 0.3 and 0.35 on both grids and at 0.2 on
+  the 10°, nearly at 0.15 on the 15° (3e-4 after 30); it does not at 0.2 on the 15°
+  (0.025), 0.15 on the 10° (0.034; it settles to 1e-4 in about 60), 0.1 (0.06–0.07)
+  and 0.05 (0.18–0.21). The Bo105 settles within 9–15 at 0.3, 0.35 and 0.2 on the
+  10° grid, nearly at 0.15 (3e-4, 1.7e-3) and 0.2 on the 15° (4e-3), not at 0.1
+  (0.01–0.02) and 0.05 (0.14–0.2). Where it does not settle the marched wake is
+  still the better start: from it the continuation converges the UH-60A and the
+  Bo105 at 0.05 on the 10° grid, which it does not from the helix.
 """
 
 from __future__ import annotations

@@ -103,15 +103,19 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
     `studies/wake_convergence.py` measures where it converges (2 cores):
 
     * With the march (the default), two free and two far-wake turns, μ = 0.05, 0.1,
-      0.15, 0.2, 0.3 and 0.35: on the 15° grid both aircraft at all six (UH-60A 3–85 s,
-      Bo105 5–12 s); on the 10° grid the Bo105 at all six (13–187 s) and the UH-60A at
-      0.05 (90 s), 0.2, 0.3 and 0.35 (8–21 s), failing at 0.1 and 0.15 (|F|∞
-      0.14–0.25), where the march does not settle (0.03–0.04 a revolution). From the
-      helix (``march_revolutions=0``, below) the 10° grid lost the UH-60A's 0.05 and
-      the Bo105's 0.05 and 0.2. Where both converge the mean inflow agrees to the four
-      digits printed, but for the Bo105 at 0.05 on the 15° grid (λ0 0.0428 against
-      0.0425: another periodic wake of the blade–vortex passages). On the 5° grid the
-      Bo105 at 0.3 and 0.35 (75 s each on one core).
+      0.15, 0.2, 0.3 and 0.35: on the 15° grid both aircraft at all six (UH-60A 1–34 s,
+      Bo105 2–24 s); on the 10° grid the Bo105 at all six (6–54 s) and the UH-60A at
+      0.05 (60 s), 0.2, 0.3 and 0.35 (3–8 s), failing at 0.1 and 0.15 (135 and 54 s),
+      where the march has not settled after 30 revolutions (0.03–0.06 R a revolution).
+      The UH-60A's 0.15 converges with ``march_revolutions=60`` (45 s: the march settles
+      to 1e-4 in about 60), but with 60 both aircraft's 0.05 do not: there the marched
+      wake stays aperiodic (0.2 R a revolution) and the continuation converges from
+      some of its states and not from others. From the helix (``march_revolutions=0``,
+      below) the 10° grid loses the UH-60A's 0.05 and the Bo105's 0.05 and 0.2. Where
+      both starts converge λ0 agrees to the four digits printed, but for the UH-60A at
+      0.1 on the 15° grid (0.0243 against 0.0242). On the 5° grid
+      (30 revolutions marched, one core) the Bo105 at 0.1, 0.15, 0.2, 0.3 and 0.35
+      (75–794 s), not at 0.05 (901 s).
 
     From the helix (``march_revolutions=0``):
 
