@@ -224,7 +224,8 @@ class WakeSystem:
             time-marched wake, `helidyn.wake.marching`: one instant).
         azimuths : ndarray of int, shape (m, Nb)
             Azimuth index of each blade in each configuration: it fixes the strength
-            trailed at each segment's release and the blade segments.
+            trailed at each segment's release, and blade 1's (column 0) the blade
+            segments, which are those of all blades with blade 1 at that azimuth.
         for_elements : bool
             The set the blade elements see (`element_segments`, young segments off).
 
