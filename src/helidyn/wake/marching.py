@@ -10,16 +10,20 @@ in, so whatever is left of the start is in the far wake, and a periodic wake tha
 the flow settles to appears by itself. One that never appears is an answer too: a
 wake that stays aperiodic in time (Bhagwat & Leishman, "Stability, consistency and
 convergence of time-marching free-vortex rotor wake algorithms", JAHS 46(1), 2001,
-march the same equations; Leishman, Bhagwat & Bagai, J. Aircraft 39(5), 2002,
-discuss the wake's physical instabilities).
+march the same equations; Leishman, Bhagwat & Bagai, "Free-vortex filament methods
+for the analysis of helicopter rotor wakes", J. Aircraft 39(5), 2002, review the
+methods and their stability).
 
 Each blade b carries its own nodes X_b(ζ_k), k = 0 … n_ζ − 1, at the instant t_n,
 ψ_n = nΔψ, with Δt = Δψ/Ω and Δζ = Δψ, so that node k − 1 of step n is node k of
-step n + 1 (the node is the same fluid particle, one step older). Heun's
-predictor–corrector along those particle paths (second order in Δt):
+step n + 1 (the node is the same fluid particle, one step older). The relaxation's
+five-point central difference about (t_{n+½}, ζ_{k−½}) (Bagai & Leishman 1995), with
+the velocities of both instants, predicted and then corrected:
 
-    predictor  X̃_{n+1,k} = X_{n,k−1} + Δt V_{n,k−1}
-    corrector  X_{n+1,k} = X_{n,k−1} + ½ Δt (V_{n,k−1} + Ṽ_{n+1,k})
+    predictor  X̃_{n+1,k} = X_{n,k−1} + ½ Δt (V_{n,k} + V_{n,k−1})
+    corrector  X_{n+1,k} = X_{n,k−1} + ¼ Δt (V_{n,k} + V_{n,k−1} + Ṽ_{n+1,k} + Ṽ_{n+1,k−1}),
+               repeated with Ṽ of the last corrector until X_{n+1} changes by less
+               than `corrector_tolerance`
     release    X_{n+1,0} = the blade's roll-up point at ψ_{n+1}
 
 V the velocity of `WakeSystem.node_velocity`: free stream, body-rate term and the
@@ -29,15 +33,15 @@ convects with the blade-mean velocity of the last free node averaged over the la
 n_ψ/Nb steps (each azimuth once: the periodic wake's azimuth mean). The bound
 circulation, and so every trailed strength and core, is the `WakeSystem`'s, a
 function of the azimuth of release: the march answers whether the geometry settles
-with the loads held (the circulation loop is `helidyn.solve_wake`'s).
+with the loads held, or, renewed by `update` after each revolution, with them
+(`helidyn.solve_wake`'s `march_revolutions`).
 
-The stencil is the relaxation's: V̄ is the mean of V at the four corners (n, k),
-(n, k − 1), (n + 1, k), (n + 1, k − 1) of the cell, so a periodic wake the march
-settles on is a solution of the relaxation's periodic equations, not of a
-neighbouring discretisation. Heun's stencil along the particle path alone, ½(V_{n,k−1}
-+ V_{n+1,k}), differs from it by O(Δ²) terms that on the 15° grid move a node by
-1.5e-3 R a step (UH-60A, μ = 0.3): its periodic wake lies 0.13 R from the relaxation's
-two turns downstream. Each step's corrector is repeated until the nodes change by
+The stencil is the relaxation's (V̄ the mean of V at the cell's four corners), so a
+periodic wake the march settles on is a solution of the relaxation's periodic
+equations, not of a neighbouring discretisation. Heun's stencil along the particle
+path alone, ½(V_{n,k−1} + V_{n+1,k}), differs from it by O(Δ²) terms that on the 15°
+grid move a node by 1.5e-3 R a step (UH-60A, μ = 0.3): its periodic wake lies 0.13 R
+from the relaxation's two turns downstream. Each step's corrector is repeated until the nodes change by
 less than `corrector_tolerance` (4–7 passes at 1e-6 R); with a single pass the
 relaxation's periodic wake drifts by 1.8e-2 R in four revolutions (UH-60A, μ = 0.3,
 15° grid), with the corrector converged it stays within 1e-6 R.
