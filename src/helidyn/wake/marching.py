@@ -91,6 +91,11 @@ vortex merging, the root vortex on half a chord, each trailer's far wake; 2 free
   (0.01–0.02) and 0.05 (0.14–0.2). Where it does not settle the marched wake is
   still the better start: from it the continuation converges the UH-60A and the
   Bo105 at 0.05 on the 10° grid, which it does not from the helix.
+* Hover (UH-60A, `helidyn.solve_wake`'s defaults, 2 free + 2 far turns): the marched
+  wake never settles, 0.24 R a revolution on the 10° grid and 0.25–0.37 on the 5°
+  (the hover wake's instability in time). On the 5° grid, where the relaxation from
+  the helix diverges, the wake marched 30 revolutions and finished by the
+  pseudo-transient continuation from the first pass converges (214 s on one core).
 """
 
 from __future__ import annotations

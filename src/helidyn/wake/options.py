@@ -114,8 +114,8 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
       below) the 10° grid loses the UH-60A's 0.05 and the Bo105's 0.05 and 0.2. Where
       both starts converge λ0 agrees to the four digits printed, but for the UH-60A at
       0.1 on the 15° grid (0.0243 against 0.0242). On the 5° grid
-      (30 revolutions marched, one core) the Bo105 at 0.1, 0.15, 0.2, 0.3 and 0.35
-      (75–794 s), not at 0.05 (901 s).
+      (one core) the Bo105 at 0.1, 0.15, 0.2, 0.3 and 0.35 (75–794 s), not at 0.05
+      (901 s), the UH-60A at 0.2, 0.3 and 0.35 (26–178 s), not at 0.15 (743 s).
 
     From the helix (``march_revolutions=0``):
 
