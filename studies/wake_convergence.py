@@ -4,8 +4,8 @@ For each aircraft, advance ratio and wake grid, trims the aircraft in level flig
 (Pitt–Peters) and solves its free wake with the physical core, the circulation loop
 on and vortex merging (`helidyn.wake.physical_core_wake_options`): the wake marched
 in time from the helix until it settles or for 30 revolutions, the circulation renewed
-each revolution, up to 300 relaxation iterations, then the periodic wake equations solved (Newton where the
-march settled, else pseudo-transient continuation). Each
+each revolution, up to 300 relaxation iterations, then the periodic wake equations
+solved (Newton where the march settled, else pseudo-transient continuation). Each
 row gives the relaxation's iterations and its last RMS(Δr)/R, the residual of the converged wake checked afresh (RMS(Δr)/R of one
 predictor–corrector pass and the largest relative change of the bound circulation,
 `helidyn.wake.PeriodicWake`), the time, and the inflow (λ0 against the trim's
