@@ -158,7 +158,13 @@ def solve_wake(
         Gives the controls and the blade motion (held fixed here); keyword ``trim=``
         is deprecated.
     dpsi : float
-        Δψ = Δζ [rad] (default 10°; 2π/Δψ must be a multiple of Nb).
+        Δψ = Δζ [rad] (default 10°; 2π/Δψ must be a multiple of Nb). The hover wake
+        is not grid-converged at 10°: the Bo105's hover C_T (these defaults, 4 turns of
+        which 2 far) is 0.00409, 0.00443, 0.00463 and 0.00478 on 15°, 10°, 7.5° and 5°
+        (λ0 0.0576 to 0.0510), the differences shrinking about as Δψ^1.8, and
+        Richardson's extrapolation from 7.5° and 5° (p = 2) gives 0.00490 against the
+        Pitt–Peters trim's 0.00494 at the same controls: on 10° the grid alone takes
+        about 10 % off the thrust.
     turns : int
         Wake turns carried as nodes (free plus far wake).
     wake_tolerance : float
