@@ -276,15 +276,29 @@ def _step(system: WakeSystem, blades: np.ndarray, j: int, azimuths: np.ndarray, 
     now = v_now[:, :, 1:] + v_now[:, :, :-1]  # V_{n,k} + V_{n,k−1}, k = 1 … n_ζ − 1
     nxt = azimuths[(j + 1) % system.grid.n_psi]
     release = system.release[nxt]
+    pair = _pair_cores(system, blades, nxt)  # the same for every corrector pass
     new = _convect(blades, 0.5 * h * now, release)
     for passes in range(1, max_correctors + 1):
-        v_new = instant_velocity(system, new, nxt, far.current)
+        v_new = instant_velocity(system, new, nxt, far.current, pair=pair)
         corrected = _convect(blades, 0.25 * h * (now + v_new[:, :, 1:] + v_new[:, :, :-1]), release)
         change = _rms(corrected - new, system.grid.n_zeta) / system.radius
         new = corrected
         if change < tolerance:
             break
     return new, passes
+
+
+def _pair_cores(system: WakeSystem, blades: np.ndarray, azimuths: np.ndarray):
+    """The merging cores of every blade's free nodes at the blades' `azimuths` (Nb,)
+    (`helidyn.wake.merging.blade_pair_cores`), None without merging: they depend on
+    the azimuths, not on where the nodes are."""
+    if not system.merging:
+        return None
+    per_line = system.extended(blades[:1, :1]).shape[2] - 1  # segments of one vortex line
+    n_segments = system.grid.n_blades * system.n_trailers * per_line
+    if system.blade_segments is not None:
+        n_segments += system.blade_segments[0].shape[1]
+    return blade_pair_cores(system, azimuths[None], np.arange(system.grid.n_blades), per_line, n_segments)
 
 
 def _convect(blades: np.ndarray, increments: np.ndarray, release: np.ndarray) -> np.ndarray:
@@ -296,7 +310,8 @@ def _convect(blades: np.ndarray, increments: np.ndarray, release: np.ndarray) ->
     return out
 
 
-def instant_velocity(system: WakeSystem, blades: np.ndarray, azimuths: np.ndarray, far_velocity) -> np.ndarray:
+def instant_velocity(system: WakeSystem, blades: np.ndarray, azimuths: np.ndarray, far_velocity, *,
+                     pair=None) -> np.ndarray:
     """V at every blade's nodes at one instant, shape (Nb, n_tr, n_ζ, 3) [m/s].
 
     Parameters
@@ -309,15 +324,16 @@ def instant_velocity(system: WakeSystem, blades: np.ndarray, azimuths: np.ndarra
     far_velocity : callable
         Of the blade-mean fluid velocity at each trailer's last free node (n_tr, 3),
         gives the far wake's convection velocity (n_tr, 3).
+    pair : PairCores, optional
+        The merging cores at these azimuths if already formed (`_pair_cores`).
     """
     grid = system.grid
     nb, ntr, nf = grid.n_blades, system.n_trailers, grid.n_free
     nodes = system.extended(blades)[None]
     starts, ends, gam, core = system.blade_segment_set(nodes, azimuths[None])
     points = blades[:, :, :nf].reshape(-1, 3)
-    pair = None
-    if system.merging:
-        pair = blade_pair_cores(system, azimuths[None], np.arange(nb), nodes.shape[3] - 1, starts.shape[1])
+    if pair is None:
+        pair = _pair_cores(system, blades, azimuths)
     induced = grouped_velocity(points, np.array([0, points.shape[0]]), starts[0], ends[0], gam[0], core[0],
                                np.array([0, starts.shape[1]]), kernel=system.kernel, pair_cores=pair)
     v = induced.reshape(nb, ntr, nf, 3) + system.free_stream
