@@ -1,7 +1,8 @@
 """The thesis's linear model with the free wake: what it costs (prints its figures).
 
 UH-60A hover (Δψ = 15°, 3 turns, the physical 0.1-chord core; ``--quick``: 30°, 2 turns)
-and, without ``--quick``, 80 kt (`forward_flight_wake_options(model, core=1.0)`):
+and, without ``--quick``, 80 kt (`trim_wake_options`: the physical core on the 15° grid, two free and
+two far-wake turns):
 
 - the trim with the wake (`trim_with_wake`, without the rate distortion the thesis's
   model does not use), and the hover trim on the 10° grid with 4 turns;
@@ -26,7 +27,7 @@ import numpy as np
 
 from helidyn import FlightCondition, Model, identify_inflow, linearize, load_aircraft, trim, trim_with_wake
 from helidyn.units import KNOT
-from helidyn.wake import forward_flight_wake_options
+from helidyn.wake import trim_wake_options
 
 
 def _linear_models(wt, label: str) -> None:
@@ -65,7 +66,7 @@ def main(argv=None) -> int:
         print(f"trim with wake, UH-60A hover, 10 deg, 4 turns: {time.perf_counter() - t0:.1f} s "
               f"({fine.iterations} wake solutions)", flush=True)
         cruise = trim(model, FlightCondition(speed=80.0 * KNOT))
-        cases.append(("80 kt", cruise, forward_flight_wake_options(model, core=1.0)))
+        cases.append(("80 kt", cruise, trim_wake_options(model, cruise.condition.speed)))
     for label, base, options in cases:
         t0 = time.perf_counter()
         wt = trim_with_wake(model, base.condition, initial=base, progress=False, rate_distortion=False, **options)

@@ -25,11 +25,15 @@ the six models (`helidyn.report.inflow_models`: eigenvalue map, on- and off-axis
 responses overlaid, off-axis bars).
 
 Wakes: `helidyn.wake.trim_wake_options`, as the report's: hover on the 15° grid with 3
-turns and the physical core (0.1 chord); forward flight on 15° with 3 turns and a
-numerical wake core of one chord at 80 and 120 kt and two chords at 40 kt, where the
-loop does not settle with less. Smoke mode: hover only, on the 30° grid with 2 turns.
+turns and the physical core (0.1 chord); at 80 and 120 kt the physical core on 15° with
+two free and two far-wake turns (`helidyn.wake.physical_core_wake_options`); at 40 kt a
+numerical wake core of two chords on 15° with 3 turns, where the loop does not settle
+with less or with the physical core. ``--core numerical``: a one-chord numerical core
+at 80 and 120 kt instead (the settings before the physical core). Smoke mode: hover
+only, on the 30° grid with 2 turns.
 
-    python studies/free_wake_linear_uh60a.py [--smoke] [--out DIR]
+    python studies/free_wake_linear_uh60a.py [--smoke] [--core physical|numerical] [--speeds-kt 0,40,80,120]
+        [--out DIR]
 """
 
 from __future__ import annotations
@@ -53,14 +57,14 @@ from helidyn.wake import trim_wake_options
 K_R = 1.5
 
 
-def wake_options(model, speed_kt: float, smoke: bool) -> dict:
+def wake_options(model, speed_kt: float, smoke: bool, core: str = "physical") -> dict:
     """Free-wake settings of one speed (module notes)."""
     if smoke:
         return dict(dpsi=math.radians(30.0), turns=2, far_turns=1, tolerance=math.radians(0.05))
-    return trim_wake_options(model, speed_kt * KNOT)
+    return trim_wake_options(model, speed_kt * KNOT, core=core)
 
 
-def run_case(model, speed_kt: float, smoke: bool):
+def run_case(model, speed_kt: float, smoke: bool, core: str = "physical"):
     """Linear models of one speed (`helidyn.report.inflow_models`), the seconds each
     took, and the wake-identified fit."""
     seconds = {}
@@ -68,7 +72,7 @@ def run_case(model, speed_kt: float, smoke: bool):
     base = trim(model, FlightCondition(speed=speed_kt * KNOT))
     dynamic = linearize(model, base)
     seconds["dynamic inflow"] = time.perf_counter() - t0
-    options = wake_options(model, speed_kt, smoke)
+    options = wake_options(model, speed_kt, smoke, core)
     tolerance = options.pop("tolerance", math.radians(0.01))
     t0 = time.perf_counter()
     wt = trim_with_wake(model, base.condition, initial=base, progress=False, tolerance=tolerance, **options)
@@ -116,6 +120,8 @@ def main(argv=None) -> int:
     parser.add_argument("--smoke", action="store_true", help="hover on a 30 deg, 2-turn wake, for CI")
     parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[1] / "reports")
     parser.add_argument("--speeds-kt", type=str, default="0,40,80,120")
+    parser.add_argument("--core", choices=("physical", "numerical"), default="physical",
+                        help="the forward-flight wake's core from 70 kt on (helidyn.wake.trim_wake_options)")
     args = parser.parse_args(argv)
     import matplotlib
 
@@ -124,7 +130,7 @@ def main(argv=None) -> int:
     speeds = [0.0] if args.smoke else [float(s) for s in args.speeds_kt.split(",")]
     pages = []
     for speed_kt in speeds:
-        wt, im, seconds = run_case(model, speed_kt, args.smoke)
+        wt, im, seconds = run_case(model, speed_kt, args.smoke, args.core)
         lines = summary_lines(speed_kt, wt, im, seconds)
         print("\n".join(lines), flush=True)
         where = "hover" if speed_kt == 0.0 else f"{speed_kt:g} kt"

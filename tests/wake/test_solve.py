@@ -368,18 +368,29 @@ def test_forward_flight_circulation_loop_10deg(ff_model, ff_trim, mu):
 
 def test_trim_wake_options_by_advance_ratio(model):
     """`trim_wake_options`: hover settings (15°, 3 turns, the physical core) to μ = 0.05,
-    a two-chord numerical core below μ = 0.12 (40 kt on the UH-60A), one chord above
-    (60 and 80 kt); a negative or NaN speed is a ValueError naming `speed`."""
+    a two-chord numerical core below μ = 0.12 (40 kt on the UH-60A), one chord to
+    μ = 0.16 (60 kt), from there the physical core on the 15° grid with two free and two
+    far turns (80 and 120 kt), or with ``core="numerical"`` the one-chord numerical
+    core; a negative or NaN speed is a ValueError naming `speed`, an unknown core one
+    naming `core`."""
     from helidyn.units import KNOT
-    from helidyn.wake import trim_wake_options
+    from helidyn.wake import physical_core_wake_options, trim_wake_options
 
     chord = float(np.mean(model.rotor.chord))
     assert trim_wake_options(model, 0.0) == {"dpsi": math.radians(15.0), "turns": 3}
     assert trim_wake_options(model, 20 * KNOT)["turns"] == 3 and "initial_core_radius" not in trim_wake_options(
         model, 20 * KNOT)
-    assert trim_wake_options(model, 40 * KNOT)["initial_core_radius"] == pytest.approx(2.0 * chord)
-    for kt in (60.0, 80.0, 120.0):
-        assert trim_wake_options(model, kt * KNOT)["initial_core_radius"] == pytest.approx(chord)
+    for core in ("physical", "numerical"):
+        assert trim_wake_options(model, 40 * KNOT, core=core)["initial_core_radius"] == pytest.approx(2.0 * chord)
+    assert trim_wake_options(model, 60 * KNOT)["initial_core_radius"] == pytest.approx(chord)
+    physical = physical_core_wake_options(model, dpsi_deg=15.0, free_turns=2, far_turns=2)
+    for kt in (80.0, 120.0):
+        options = trim_wake_options(model, kt * KNOT)
+        assert options == physical and "initial_core_radius" not in options  # solve_wake's physical 0.1 chord
+        assert options["dpsi"] == pytest.approx(math.radians(15.0)) and options["turns"] == 4
+        assert trim_wake_options(model, kt * KNOT, core="numerical")["initial_core_radius"] == pytest.approx(chord)
     for bad in (-1.0, math.nan):
         with pytest.raises(ValueError, match="speed must be a finite airspeed"):
             trim_wake_options(model, bad)
+    with pytest.raises(ValueError, match="core must be"):
+        trim_wake_options(model, 80 * KNOT, core="thick")

@@ -18,7 +18,7 @@ import numpy as np
 
 from .relaxation import check_far_wake_velocity
 
-__all__ = ["HOVER_ADVANCE_RATIO", "THICK_CORE_ADVANCE_RATIO", "forward_flight_wake_options",
+__all__ = ["HOVER_ADVANCE_RATIO", "PHYSICAL_CORE_ADVANCE_RATIO", "THICK_CORE_ADVANCE_RATIO", "forward_flight_wake_options",
            "hover_wake_options", "physical_core_wake_options", "trim_wake_options"]
 
 #: Advance ratio up to which `trim_wake_options` gives the hover settings.
@@ -28,6 +28,11 @@ HOVER_ADVANCE_RATIO = 0.05
 #: numerical core (one chord from there on); about 50 kt on the UH-60A, between the
 #: 40 kt (μ = 0.09) that needs two chords and the 60 kt (μ = 0.14) that settles with one.
 THICK_CORE_ADVANCE_RATIO = 0.12
+
+#: Advance ratio from which `trim_wake_options`' forward-flight wake has the physical
+#: core (``core="physical"``); about 70 kt on the UH-60A, between the 60 kt (μ = 0.14)
+#: where the trim loop with it does not settle and the 80 kt (μ = 0.19) where it does.
+PHYSICAL_CORE_ADVANCE_RATIO = 0.16
 
 
 def forward_flight_wake_options(model, *, fine: bool = False, core: float | None = None) -> dict:
@@ -328,17 +333,27 @@ def hover_wake_options(*, dpsi_deg: float = 10.0, free_turns: int = 2, far_turns
             "far_turns": int(far_turns), "newton": True, "newton_method": "continuation", "newton_start": 1.0}
 
 
-def trim_wake_options(model, speed: float) -> dict:
+def trim_wake_options(model, speed: float, *, core: str = "physical") -> dict:
     """Free-wake settings of a trim with the wake (`helidyn.trim_with_wake`) at `speed`.
 
     Up to `HOVER_ADVANCE_RATIO`: the 15° grid with 3 turns and `solve_wake`'s physical
     core (0.1 chord), the hover trim with the wake converging in under a minute
-    (`benchmarks/bench_wake_trim.py`). Above: `forward_flight_wake_options` with a
-    numerical core of one chord, and of two chords below `THICK_CORE_ADVANCE_RATIO`:
-    at 40 kt on the UH-60A (μ = 0.09) the circulation loop of the re-trimmed aircraft
-    does not settle with one (`studies/free_wake_linear_uh60a.py`), and with the 0.4-
-    and 0.6-chord cores the wake of the re-trimmed aircraft stalls
-    (`forward_flight_wake_options`).
+    (`benchmarks/bench_wake_trim.py`). From `PHYSICAL_CORE_ADVANCE_RATIO` on, with
+    ``core="physical"`` (the default): `physical_core_wake_options` on the 15° grid
+    with two free and two far-wake turns (the physical core, vortex merging, the march
+    in time). On the UH-60A its trim loop settles at 80 and 120 kt in 6 and 5 wake
+    solutions (60 and 16 s, one core) and the thesis's linear model follows in 31
+    and 28 s (8 s with the geometry frozen). Below it, and everywhere above hover with
+    ``core="numerical"``: `forward_flight_wake_options` with a numerical core of two
+    chords below `THICK_CORE_ADVANCE_RATIO` and of one chord above. With the physical
+    core the loop does not settle at 60 kt (μ = 0.14: every wake converges, but the
+    controls keep changing by 0.055° an iteration against the 0.01° tolerance, the
+    wakes' own scatter), and at 40 kt (μ = 0.09) the first wake converges but that of
+    the re-trimmed aircraft (the controls 0.71° away) does not, from any of the
+    march's five starts (|F|∞ 0.06–0.09) nor warm-started from the first; there the
+    circulation loop of the re-trimmed aircraft does not settle with a one-chord core
+    either (`studies/free_wake_linear_uh60a.py`), and with the 0.4- and 0.6-chord cores
+    its wake stalls (`forward_flight_wake_options`).
 
     Parameters
     ----------
@@ -346,6 +361,8 @@ def trim_wake_options(model, speed: float) -> dict:
         Gives the rotor's tip speed and chord.
     speed : float
         True airspeed [m/s], not negative.
+    core : {"physical", "numerical"}
+        The forward-flight wake's core from `PHYSICAL_CORE_ADVANCE_RATIO` on (above).
 
     Returns
     -------
@@ -355,12 +372,16 @@ def trim_wake_options(model, speed: float) -> dict:
     Raises
     ------
     ValueError
-        If `speed` is negative or not finite.
+        If `speed` is negative or not finite, or `core` is neither name.
     """
     speed = float(speed)
     if not 0.0 <= speed < math.inf:
         raise ValueError(f"speed must be a finite airspeed >= 0 m/s; got {speed}")
+    if core not in ("physical", "numerical"):
+        raise ValueError(f"core must be 'physical' or 'numerical'; got {core!r}")
     mu = speed / (model.omega * model.rotor.radius)
     if mu <= HOVER_ADVANCE_RATIO:
         return {"dpsi": math.radians(15.0), "turns": 3}
+    if core == "physical" and mu >= PHYSICAL_CORE_ADVANCE_RATIO:
+        return physical_core_wake_options(model, dpsi_deg=15.0, free_turns=2, far_turns=2)
     return forward_flight_wake_options(model, core=2.0 if mu < THICK_CORE_ADVANCE_RATIO else 1.0)
