@@ -121,7 +121,7 @@ def main(argv=None) -> int:
     parser.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[1] / "reports")
     parser.add_argument("--speeds-kt", type=str, default="0,40,80,120")
     parser.add_argument("--core", choices=("physical", "numerical"), default="physical",
-                        help="the forward-flight wake's core from 70 kt on (helidyn.wake.trim_wake_options)")
+                        help="the forward-flight wake's core from mu = 0.18 (77 kt) on (helidyn.wake.trim_wake_options)")
     args = parser.parse_args(argv)
     import matplotlib
 

@@ -73,7 +73,7 @@ K_R = 1.5
 
 def wake_options(model, kt: float, smoke: bool) -> dict:
     """Free-wake settings per speed (`helidyn.wake.trim_wake_options`, as the report's):
-    hover and from 70 kt on the physical core, 40 kt on a numerical one; coarser in smoke
+    hover and from 80 kt on the physical core, 40 kt on a numerical one; coarser in smoke
     mode."""
     coarse = dict(dpsi=math.radians(30.0), turns=2, far_turns=1) if smoke else {}
     return trim_wake_options(model, kt * KNOT) | coarse

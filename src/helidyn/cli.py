@@ -214,7 +214,7 @@ def _parser() -> argparse.ArgumentParser:
     lin.add_argument("--out", metavar="FILE", help="write the linear model to FILE (.npz or .mat)")
     lin.add_argument("--free-wake", action="store_true",
                      help="trim with the free-vortex wake first (helidyn.trim_with_wake): hover on the 10 deg, "
-                          "4-turn grid, forward flight on the 15 deg grid: from mu = 0.16 with the physical core "
+                          "4-turn grid, forward flight on the 15 deg grid: from mu = 0.18 with the physical core "
                           "(2 free + 2 far turns), below with a numerical wake core of one chord (two below "
                           "mu = 0.12) on 3 turns (helidyn.wake.trim_wake_options)")
     lin.add_argument("--coarse-wake", action="store_true", help="with --free-wake in hover: 15 deg, 3 turns")

@@ -369,7 +369,7 @@ def test_forward_flight_circulation_loop_10deg(ff_model, ff_trim, mu):
 def test_trim_wake_options_by_advance_ratio(model):
     """`trim_wake_options`: hover settings (15°, 3 turns, the physical core) to μ = 0.05,
     a two-chord numerical core below μ = 0.12 (40 kt on the UH-60A), one chord to
-    μ = 0.16 (60 kt), from there the physical core on the 15° grid with two free and two
+    μ = 0.18 (60 and 70 kt), from there the physical core on the 15° grid with two free and two
     far turns (80 and 120 kt), or with ``core="numerical"`` the one-chord numerical
     core; a negative or NaN speed is a ValueError naming `speed`, an unknown core one
     naming `core`."""
@@ -382,7 +382,8 @@ def test_trim_wake_options_by_advance_ratio(model):
         model, 20 * KNOT)
     for core in ("physical", "numerical"):
         assert trim_wake_options(model, 40 * KNOT, core=core)["initial_core_radius"] == pytest.approx(2.0 * chord)
-    assert trim_wake_options(model, 60 * KNOT)["initial_core_radius"] == pytest.approx(chord)
+    for kt in (60.0, 70.0):
+        assert trim_wake_options(model, kt * KNOT)["initial_core_radius"] == pytest.approx(chord)
     physical = physical_core_wake_options(model, dpsi_deg=15.0, free_turns=2, far_turns=2)
     for kt in (80.0, 120.0):
         options = trim_wake_options(model, kt * KNOT)

@@ -1520,7 +1520,7 @@ def _wake_linear_page(r: _Results, rows):
     _suptitle(fig, f"{r.ac.name}: linear models with the free wake against dynamic inflow\n"
               "hybrid (trim_with_wake's model): the free wake's inflow at the trim (circulation loop) on top of "
               "Pitt–Peters, and the "
-              "wake's distortion under tip-path-plane rates; 15 deg (hover: 3 turns; from μ = 0.16 the physical core, "
+              "wake's distortion under tip-path-plane rates; 15 deg (hover: 3 turns; from μ = 0.18 the physical core, "
               "2 free + 2 far turns; between, 3 turns with a numerical core of one chord, two below μ = 0.12: "
               "trim_wake_options)."
               + lqr_note, fontsize=9)

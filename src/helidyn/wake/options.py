@@ -30,9 +30,9 @@ HOVER_ADVANCE_RATIO = 0.05
 THICK_CORE_ADVANCE_RATIO = 0.12
 
 #: Advance ratio from which `trim_wake_options`' forward-flight wake has the physical
-#: core (``core="physical"``); about 70 kt on the UH-60A, between the 60 kt (μ = 0.14)
+#: core (``core="physical"``); about 77 kt on the UH-60A, between the 70 kt (μ = 0.16)
 #: where the trim loop with it does not settle and the 80 kt (μ = 0.19) where it does.
-PHYSICAL_CORE_ADVANCE_RATIO = 0.16
+PHYSICAL_CORE_ADVANCE_RATIO = 0.18
 
 
 def forward_flight_wake_options(model, *, fine: bool = False, core: float | None = None) -> dict:
@@ -346,9 +346,9 @@ def trim_wake_options(model, speed: float, *, core: str = "physical") -> dict:
     and 28 s (8 s with the geometry frozen). Below it, and everywhere above hover with
     ``core="numerical"``: `forward_flight_wake_options` with a numerical core of two
     chords below `THICK_CORE_ADVANCE_RATIO` and of one chord above. With the physical
-    core the loop does not settle at 60 kt (μ = 0.14: every wake converges, but the
-    controls keep changing by 0.055° an iteration against the 0.01° tolerance, the
-    wakes' own scatter), and at 40 kt (μ = 0.09) the first wake converges but that of
+    core the loop does not settle in 8 wake solutions at 60 and 70 kt (μ = 0.14 and
+    0.16: every wake converges, but the controls keep changing by 0.055° and 0.018° an
+    iteration against the 0.01° tolerance, the wakes' own scatter), and at 40 kt (μ = 0.09) the first wake converges but that of
     the re-trimmed aircraft (the controls 0.71° away) does not, from any of the
     march's five starts (|F|∞ 0.06–0.09) nor warm-started from the first; there the
     circulation loop of the re-trimmed aircraft does not settle with a one-chord core
