@@ -118,9 +118,9 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
       UH-60A at 0.15 (31 s), 0.2, 0.3 and 0.35 (4–13 s), failing at 0.1, where the
       march never settles (0.05–0.07 R a revolution for 200 revolutions; the solve
       from each of its 30th, 45th, 60th, 75th and 90th revolutions stalls at |F|∞
-      0.09–0.14, 425 s in all with one BLAS thread and 375 s with two; three free
-      turns or grid sequencing from the 15° wake through 12.86° fail too, |F|∞
-      0.13–0.27). The UH-60A at 0.05 converges from
+      0.09–0.14, 425 s in all with one BLAS thread and 375 s with two, and from every
+      10th from the 30th to the 180th at 0.09–0.10, 1098 s; three free turns or grid
+      sequencing from the 15° wake through 12.86° fail too, |F|∞ 0.13–0.27). The UH-60A at 0.05 converges from
       the 30th revolution with two BLAS threads (97 s, λ0 0.0436, C_T 0.00568) and
       not with one (|F|∞ stalls at 9e-3; numba's thread count changes nothing):
       where the march stays aperiodic its state after 30 revolutions, and with it
@@ -143,8 +143,11 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
       busy; λ0 0.0417, C_T 0.00465 against λ0 0.0425 on 10°; from the 30th it does not
       converge in 600 continuation steps either, |F|∞ 0.06 and falling slowly), the
       UH-60A at 0.05 (235–375 s; λ0 0.0440, C_T 0.00563 against 0.0448 and 0.00553
-      on the 15° grid), 0.2, 0.3 and 0.35 (26–178 s), not at 0.1 and 0.15 (743–852 s,
-      30 revolutions marched, without the wait or the retries).
+      on the 15° grid), 0.1 (from the march's 45th revolution, 935 s with the other
+      core busy; λ0 0.0252, C_T 0.00568 against 0.0243 on 15°; without the wait and
+      the retries it had failed from the 30th), 0.2, 0.3 and 0.35 (26–178 s), not at
+      0.15 (from none of the five starts, 3397 s with the other core busy, |F|∞
+      0.15–0.25).
 
     From the helix (``march_revolutions=0``):
 

@@ -308,7 +308,8 @@ def solve_wake(
         (`helidyn.wake.physical_core_wake_options`) it converges on the UH-60A at
         μ = 0.05–0.35 on the 15° grid with two free turns, and on the 10° grid with two
         free turns at 0.05, 0.15, 0.2, 0.3 and 0.35 (0.05 from the march's 30th
-        revolution with two BLAS threads, from its 45th with one), not yet at 0.1
+        revolution with two BLAS threads, from its 45th with one), not yet at 0.1,
+        which on the 5° grid converges from the march's 45th revolution
         (`studies/wake_convergence.py`).
     newton_steps : int, optional
         Steps allowed to the periodic solve (default: 10 for "newton", 80 for
