@@ -270,6 +270,8 @@ def test_result_pickles_and_reports(hover):
     again = pickle.loads(pickle.dumps(wt))
     assert np.array_equal(again.element_inflow.coefficients, wt.element_inflow.coefficients)
     assert "theta_0" in wt.summary()
+    # the wake it was trimmed with: COARSE's grid, solve_wake's 0.1-chord physical core
+    assert "wake: 15 deg grid, 1 free + 2 far-wake turns, initial core 0.1 chord" in wt.summary()
 
 
 def test_loop_that_does_not_settle_raises(model, hover):

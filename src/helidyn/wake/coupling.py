@@ -257,12 +257,26 @@ class WakeTrimResult:
         return int(self.control_change.size)
 
     def summary(self) -> str:
-        """Controls without and with the wake, in degrees."""
+        """The wake's grid and core, and the controls without and with the wake, in degrees."""
         names = ("theta_0", "theta_1c", "theta_1s", "theta_t")
         d0, d1 = np.degrees(self.controls[0]), np.degrees(self.controls[-1])
         rows = [f"{n:9s} {a:8.3f} -> {b:8.3f} deg" for n, a, b in zip(names, d0, d1)]
         return (f"trim with free wake: {self.iterations} wake iterations, last control change "
-                f"{math.degrees(self.control_change[-1]):.4f} deg, {self.elapsed:.1f} s\n" + "\n".join(rows))
+                f"{math.degrees(self.control_change[-1]):.4f} deg, {self.elapsed:.1f} s\n{self._wake_line()}\n"
+                + "\n".join(rows))
+
+    def _wake_line(self) -> str:
+        """The wake's grid, turns and initial core [chords] in words."""
+        o = self.wake.options
+        chord = float(np.mean(self.trim.model.rotor.chord))
+        free = int(o["turns"]) - int(o["far_turns"])
+        line = (f"wake: {math.degrees(o['dpsi']):g} deg grid, {free} free + {o['far_turns']} far-wake turns, "
+                f"initial core {o['initial_core_radius'] / chord:.2g} chord")
+        if o.get("vortex_merging"):
+            line += ", vortex merging"
+        if self.wake.march_start is not None:
+            line += f", marched {self.wake.march_start} revolutions"
+        return line
 
 
 class WakeTrimError(TrimError):
