@@ -119,8 +119,9 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
       march never settles (0.05–0.07 R a revolution for 200 revolutions; the solve
       from each of its 30th, 45th, 60th, 75th and 90th revolutions stalls at |F|∞
       0.09–0.14, 425 s in all with one BLAS thread and 375 s with two, and from every
-      10th from the 30th to the 180th at 0.09–0.10, 1098 s; three free turns or grid
-      sequencing from the 15° wake through 12.86° fail too, |F|∞ 0.13–0.27). The UH-60A at 0.05 converges from
+      10th from the 30th to the 180th at 0.09–0.10, 1098 s; three free turns, grid
+      sequencing from the 15° wake through 12.86° and the converged 5° wake (below)
+      interpolated to the 10° or the 7.5° grid fail too, |F|∞ 0.13–0.46). The UH-60A at 0.05 converges from
       the 30th revolution with two BLAS threads (97 s, λ0 0.0436, C_T 0.00568) and
       not with one (|F|∞ stalls at 9e-3; numba's thread count changes nothing):
       where the march stays aperiodic its state after 30 revolutions, and with it
