@@ -352,7 +352,10 @@ def trim_wake_options(model, speed: float, *, core: str = "physical") -> dict:
     chords below `THICK_CORE_ADVANCE_RATIO` and of one chord above. With the physical
     core the loop does not settle in 8 wake solutions at 60 and 70 kt (μ = 0.14 and
     0.16: every wake converges, but the controls keep changing by 0.055° and 0.018° an
-    iteration against the 0.01° tolerance, the wakes' own scatter), and at 40 kt (μ = 0.09) the first wake converges but that of
+    iteration against the 0.01° tolerance; allowed 16, 70 kt settles in 10, 132 s, the
+    loop's C_T alternating between about 0.00552 and 0.00559 and the alternation
+    dying out slowly, while at 60 kt the change is still 0.02° after 14 and the 15th
+    wake fails to converge), and at 40 kt (μ = 0.09) the first wake converges but that of
     the re-trimmed aircraft (the controls 0.71° away) does not, from any of the
     march's five starts (|F|∞ 0.06–0.09) nor warm-started from the first; there the
     circulation loop of the re-trimmed aircraft does not settle with a one-chord core
