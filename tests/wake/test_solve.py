@@ -369,10 +369,10 @@ def test_forward_flight_circulation_loop_10deg(ff_model, ff_trim, mu):
 def test_trim_wake_options_by_advance_ratio(model):
     """`trim_wake_options`: hover settings (15°, 3 turns, the physical core) to μ = 0.05,
     a two-chord numerical core below μ = 0.12 (40 kt on the UH-60A), one chord to
-    μ = 0.18 (60 and 70 kt), from there the physical core on the 15° grid with two free and two
-    far turns (80 and 120 kt), or with ``core="numerical"`` the one-chord numerical
-    core; a negative or NaN speed is a ValueError naming `speed`, an unknown core one
-    naming `core`."""
+    μ = 0.18 (60 and 70 kt), from there the physical core on the 15° grid with two free
+    and two far turns (80 and 120 kt), or with ``core="numerical"`` the one-chord
+    numerical core; a negative or NaN speed is a ValueError naming `speed`, an unknown
+    core one naming `core`."""
     from helidyn.units import KNOT
     from helidyn.wake import physical_core_wake_options, trim_wake_options
 

@@ -18,8 +18,8 @@ import numpy as np
 
 from .relaxation import check_far_wake_velocity
 
-__all__ = ["HOVER_ADVANCE_RATIO", "PHYSICAL_CORE_ADVANCE_RATIO", "THICK_CORE_ADVANCE_RATIO", "forward_flight_wake_options",
-           "hover_wake_options", "physical_core_wake_options", "trim_wake_options"]
+__all__ = ["HOVER_ADVANCE_RATIO", "PHYSICAL_CORE_ADVANCE_RATIO", "THICK_CORE_ADVANCE_RATIO",
+           "forward_flight_wake_options", "hover_wake_options", "physical_core_wake_options", "trim_wake_options"]
 
 #: Advance ratio up to which `trim_wake_options` gives the hover settings.
 HOVER_ADVANCE_RATIO = 0.05
@@ -121,9 +121,10 @@ def physical_core_wake_options(model, *, dpsi_deg: float = 10.0, free_turns: int
       0.09–0.14, 425 s in all with one BLAS thread and 375 s with two, and from every
       10th from the 30th to the 180th at 0.09–0.10, 1098 s; three free turns, grid
       sequencing from the 15° wake through 12.86° and the converged 5° wake (below)
-      interpolated to the 10° or the 7.5° grid fail too, |F|∞ 0.13–0.46). The UH-60A at 0.05 converges from
-      the 30th revolution with two BLAS threads (97 s, λ0 0.0436, C_T 0.00568) and
-      not with one (|F|∞ stalls at 9e-3; numba's thread count changes nothing):
+      interpolated to the 10° or the 7.5° grid fail too, |F|∞ 0.13–0.46). The UH-60A
+      at 0.05 converges from the 30th revolution with two BLAS threads (97 s, λ0
+      0.0436, C_T 0.00568) and not with one (|F|∞ stalls at 9e-3; numba's thread
+      count changes nothing):
       where the march stays aperiodic its state after 30 revolutions, and with it
       whether the continuation converges, hangs on the rounding of numpy's linear
       algebra (``OMP_NUM_THREADS``). With one BLAS thread the retry
