@@ -348,7 +348,9 @@ def trim_wake_options(model, speed: float, *, core: str = "physical") -> dict:
     with two free and two far-wake turns (the physical core, vortex merging, the march
     in time). On the UH-60A its trim loop settles at 80 and 120 kt in 6 and 5 wake
     solutions (60 and 16 s, one core) and the thesis's linear model follows in 31
-    and 28 s (8 s with the geometry frozen). Below it, and everywhere above hover with
+    and 28 s (8 s with the geometry frozen); the Bo105's at 80 and 120 kt in 3 each
+    (102 and 9 s with the rate distortion), its linear model in 12 and 10 s (6 s
+    frozen). Below it, and everywhere above hover with
     ``core="numerical"``: `forward_flight_wake_options` with a numerical core of two
     chords below `THICK_CORE_ADVANCE_RATIO` and of one chord above. With the physical
     core the loop does not settle in 8 wake solutions at 60 and 70 kt (μ = 0.14 and
