@@ -341,9 +341,14 @@ def hover_wake_options(*, dpsi_deg: float = 10.0, free_turns: int = 2, far_turns
 def trim_wake_options(model, speed: float, *, core: str = "physical") -> dict:
     """Free-wake settings of a trim with the wake (`helidyn.trim_with_wake`) at `speed`.
 
-    Up to `HOVER_ADVANCE_RATIO`: the 15° grid with 3 turns and `solve_wake`'s physical
-    core (0.1 chord), the hover trim with the wake converging in under a minute
-    (`benchmarks/bench_wake_trim.py`). From `PHYSICAL_CORE_ADVANCE_RATIO` on, with
+    Up to `HOVER_ADVANCE_RATIO`: the 15° grid with 3 turns (one free, two far-wake) and
+    `solve_wake`'s physical core (0.1 chord), the hover trim with the wake converging in
+    under a minute (`benchmarks/bench_wake_trim.py`). Two free turns change the UH-60A's
+    hover free-wake linear model less than the grid does: the thesis's model's
+    unstable lateral-phugoid root is 0.472 ± 0.715i with one free turn on 15°, 0.556 ±
+    0.737i with two and 0.461 ± 0.663i with two on 10°, its heave subsidence −0.887,
+    −0.875 and −0.919, its regressing flap −13.0, −15.2 and −11.2 (trims 7, 10 and
+    24 s; `studies/free_wake_linear_uh60a.py`). From `PHYSICAL_CORE_ADVANCE_RATIO` on, with
     ``core="physical"`` (the default): `physical_core_wake_options` on the 15° grid
     with two free and two far-wake turns (the physical core, vortex merging, the march
     in time). On the UH-60A its trim loop settles at 80 and 120 kt in 6 and 5 wake
