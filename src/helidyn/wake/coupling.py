@@ -43,8 +43,13 @@ pass (RMS(Δr)/R 4e-3 to 9e-3 after 500 iterations), as the wake of the Pitt–P
 at μ = 0.19 already does. At 40 kt (μ = 0.094), where the tip vortices stay close to
 the disc, the first wake stalls at 7e-4 with the one-chord core and the third with 1.5
 chords; with two chords (``core=2.0``) the loop settles in six solutions (14 s), a
-heavy smoothing of the blade–vortex passages. Where a wake does not converge,
-`trim_with_wake` raises `WakeConvergenceError` naming the wake solution.
+heavy smoothing of the blade–vortex passages. With the physical 0.1-chord core
+(`helidyn.wake.physical_core_wake_options`, 15°, two free and two far-wake turns; the
+report's settings from μ = 0.18, `helidyn.wake.trim_wake_options`): 80 kt in six wake
+solutions (60 s) and 120 kt in five (16 s); at 60 and 70 kt every wake converges but
+the loop does not settle in eight, and at 40 kt the re-trimmed aircraft's wake does not
+converge. Where a wake does not converge, `trim_with_wake` raises
+`WakeConvergenceError` naming the wake solution.
 """
 
 from __future__ import annotations
