@@ -9,8 +9,9 @@ revolution, up to 300 relaxation iterations, then the periodic wake equations
 solved (Newton where the march settled, else pseudo-transient continuation). In
 hover (μ = 0) the hover wake's settings instead (`helidyn.wake.hover_wake_options`:
 no merging or march, pseudo-transient continuation after the first circulation
-pass; root vortex on the tip's core). Each row gives the relaxation's iterations and its last RMS(Δr)/R, the residual of the converged wake checked afresh (RMS(Δr)/R of one
-predictor–corrector pass and the largest relative change of the bound circulation,
+pass; root vortex on the tip's core). Each row gives the relaxation's iterations
+and its last RMS(Δr)/R, the residual of the converged wake checked afresh (RMS(Δr)/R
+of one predictor–corrector pass and the largest relative change of the bound circulation,
 `helidyn.wake.PeriodicWake`), the time, and the inflow (λ0 against the trim's
 Pitt–Peters λ0, k_x = λ1c/λ0) and C_T. A wake that does not converge gets its
 failure in the last column.

@@ -200,7 +200,8 @@ def test_physical_core_wake_options(uh60a_model):
     """The settings: merging on, the solver's physical core left in place, the turns
     counted as free plus far, each trailer's far wake on its own end velocity, no grid
     sequencing, the start marched for 30 revolutions or until it settles within 90,
-    and again from every 15th after the 30th where the solve fails; bad grids and an unknown far-wake closure named."""
+    and again from every 15th after the 30th where the solve fails; bad grids and an
+    unknown far-wake closure named."""
     opts = physical_core_wake_options(uh60a_model, dpsi_deg=15.0, free_turns=2, far_turns=1)
     assert opts["vortex_merging"] and "initial_core_radius" not in opts
     assert opts["march_revolutions"] == 30 and opts["march_settle_revolutions"] == 90
